@@ -1,0 +1,17 @@
+# gannet_cases: the case files (TOML), the scenario builder and the gannet command line.
+file(GLOB GANNET_CASES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM GANNET_CASES_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+
+# The default case of `gannet run` is compiled in, so the binary runs it from anywhere.
+set(GANNET_DEFAULT_CASE ${CMAKE_CURRENT_SOURCE_DIR}/jet_plate.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GANNET_DEFAULT_CASE})
+file(READ ${GANNET_DEFAULT_CASE} GANNET_DEFAULT_CASE_TEXT)
+configure_file(default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cases/default_case.hpp @ONLY)
+
+add_library(gannet_cases STATIC ${GANNET_CASES_SOURCES})
+target_include_directories(gannet_cases PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(gannet_cases PUBLIC gannet_coupling gannet_postproc tomlplusplus::tomlplusplus
+  PRIVATE gannet_warnings)
+
+add_executable(gannet main.cpp)
+target_link_libraries(gannet PRIVATE gannet_cases CLI11::CLI11 gannet_warnings)

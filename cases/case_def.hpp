@@ -1,0 +1,75 @@
+#pragma once
+// CaseDef: a case file as plain data (STYLE.md rule 4). The reader (case_reader.hpp) fills it
+// from TOML and validates every value once; the scenario builder turns it into a simulation.
+// "auto" values are std::nullopt until resolve_case() fills them in.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/error.hpp"
+#include "common/vec2.hpp"
+#include "fluid/fluid_def.hpp"
+
+namespace gannet::cases {
+
+/// A fluid body: the particles seeded at t = 0.
+struct BodyDef {
+  std::string name;           ///< unique among bodies; addressed by --set body.<name>.<key>
+  std::string shape = "rectangle";  ///< "rectangle"
+  Vec2 center{0.0, 0.0};      ///< centre of the shape, m
+  Vec2 size{0.0, 0.0};        ///< rectangle width and height, m (> 0)
+  Vec2 velocity{0.0, 0.0};    ///< initial velocity, m/s
+  SourceLocation where;       ///< where the [[body]] table starts
+};
+
+/// A target: what the fluid hits.
+struct TargetDef {
+  std::string name;            ///< unique among targets; history columns <name>.fx, <name>.fy
+  std::string type = "rigid_plate";  ///< "rigid_plate"
+  Vec2 start{0.0, 0.0};        ///< rigid_plate: first end of the wall, m
+  Vec2 end{0.0, 0.0};          ///< rigid_plate: second end of the wall, m
+  std::optional<double> node_spacing;  ///< wall node spacing, m; default: the fluid spacing h
+  SourceLocation where;
+};
+
+/// A probe on a target's wall.
+struct ProbeDef {
+  std::string name;            ///< unique; history column <name>.p for a point probe
+  std::string type = "point";  ///< "point" (pressure at the wall node nearest `at`) or "line"
+  std::string target;          ///< name of the target it reads
+  Vec2 at{0.0, 0.0};           ///< point probe: where, m
+  std::vector<double> times;   ///< line probe: output times, s (each >= 0)
+  SourceLocation where;
+};
+
+struct TimeDef {
+  std::optional<double> dt;    ///< time step, s; nullopt = "auto": h / (3 u0)
+  std::optional<double> end;   ///< end time, s; nullopt = "auto": first contact + 1.2 H/u0
+  int max_retries = 4;         ///< halvings of dt tried on a failed step before exit 3
+};
+
+struct OutputDef {
+  double vtk_interval = 0.0;   ///< s between fluid.pvd/targets.pvd frames; 0 = first and last only
+  bool progress = true;        ///< print a progress line to stderr
+};
+
+struct CouplingDef {
+  std::string scheme = "one_way";  ///< "one_way" (rigid fixed targets)
+};
+
+struct CaseDef {
+  std::string name = "case";   ///< [case] name
+  std::string source;          ///< the case file's path, or "<default>"
+  fluid::FluidDef fluid;       ///< [fluid] and [solver]
+  bool scaling_velocity_auto = true;  ///< [fluid] scaling_velocity = "auto": the impact speed
+  std::vector<BodyDef> bodies;
+  std::vector<TargetDef> targets;
+  std::vector<ProbeDef> probes;
+  bool domain_auto = true;     ///< [domain] box = "auto": bodies and targets, grown on each side
+  TimeDef time;
+  OutputDef output;
+  CouplingDef coupling;
+};
+
+}  // namespace gannet::cases

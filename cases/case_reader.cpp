@@ -1,0 +1,895 @@
+#include "cases/case_reader.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cctype>
+#include <climits>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string_view>
+
+#include <toml++/toml.h>
+
+namespace gannet::cases {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---------------------------------------------------------------------------------------------
+// The schema: every table and its keys. Anything else in a case file is an error.
+
+struct TableSchema {
+  std::string_view name;
+  bool is_array;  // [[name]], addressed by --set name.<element name>.<key>
+  std::vector<std::string_view> keys;
+};
+
+const std::vector<TableSchema>& schema() {
+  static const std::vector<TableSchema> tables = {
+      {"case", false, {"name", "description"}},
+      {"fluid",
+       false,
+       {"density", "viscosity", "gravity", "spacing", "alpha", "omega", "gamma", "contact_distance",
+        "scaling_velocity", "wall_condition"}},
+      {"solver", false, {"picard_tolerance", "picard_max_iterations", "linear_solver"}},
+      {"time", false, {"dt", "end", "max_retries"}},
+      {"domain", false, {"box"}},
+      {"coupling", false, {"scheme"}},
+      {"output", false, {"vtk_interval", "progress"}},
+      {"body", true, {"name", "shape", "center", "size", "velocity"}},
+      {"target", true, {"name", "type", "start", "end", "node_spacing"}},
+      {"probe", true, {"name", "type", "target", "at", "times"}},
+  };
+  return tables;
+}
+
+const TableSchema* find_table(std::string_view name) {
+  for (const TableSchema& t : schema())
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+bool has_key(const TableSchema& t, std::string_view key) {
+  return std::find(t.keys.begin(), t.keys.end(), key) != t.keys.end();
+}
+
+std::string header_of(const TableSchema& t) {
+  return t.is_array ? fmt::format("[[{}]]", t.name) : fmt::format("[{}]", t.name);
+}
+
+std::string table_names() {
+  std::vector<std::string> names;
+  for (const TableSchema& t : schema()) names.push_back(header_of(t));
+  return fmt::format("{}", fmt::join(names, ", "));
+}
+
+/// A node as TOML text, for messages.
+std::string show(const toml::node& n) {
+  std::ostringstream os;
+  n.visit([&](const auto& v) { os << v; });
+  return os.str();
+}
+
+std::optional<double> as_double(const toml::node& n) {
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  if (const auto* f = n.as_floating_point()) return f->get();
+  return std::nullopt;
+}
+
+std::string_view element_name(const toml::node& element) {
+  const toml::table* t = element.as_table();
+  const toml::node* name = t ? t->get("name") : nullptr;
+  const auto* s = name ? name->as_string() : nullptr;
+  return s ? std::string_view(s->get()) : std::string_view();
+}
+
+// ---------------------------------------------------------------------------------------------
+// --set PATH=VALUE
+
+void apply_override(toml::table& root, const std::string& text) {
+  const SourceLocation where{"--set " + text, 0};
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos)
+    throw InputError(where, "", "is not of the form PATH=VALUE",
+                     "Write e.g. --set fluid.spacing=5e-4 or --set body.jet.velocity=[0,-100]");
+  const std::string path = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+
+  std::vector<std::string> parts;
+  for (std::size_t begin = 0;;) {
+    const std::size_t dot = path.find('.', begin);
+    parts.push_back(path.substr(begin, dot - begin));
+    if (dot == std::string::npos) break;
+    begin = dot + 1;
+  }
+  const TableSchema* table = find_table(parts[0]);
+  if (table == nullptr)
+    throw InputError(where, path,
+                     fmt::format("no such table [{}]; the tables are: {}", parts[0], table_names()),
+                     "Start PATH with one of these tables, e.g. fluid.spacing");
+  const std::size_t depth = table->is_array ? 3 : 2;
+  if (parts.size() != depth)
+    throw InputError(where, path,
+                     fmt::format("must have {} parts, {}", depth,
+                                 table->is_array ? fmt::format("{}.<name>.<key>", table->name)
+                                                 : fmt::format("{}.<key>", table->name)),
+                     table->is_array ? "Address an array of tables by its name, e.g. "
+                                       "body.jet.velocity=[0,-100]"
+                                     : "Write e.g. fluid.spacing=5e-4");
+  const std::string& key = parts.back();
+  if (!has_key(*table, key))
+    throw InputError(where, path,
+                     fmt::format("no such key '{}'; the keys of {} are: {}", key, header_of(*table),
+                                 fmt::join(table->keys, ", ")),
+                     "Use one of these keys");
+
+  toml::table parsed;
+  try {
+    parsed = toml::parse(std::string_view("v = " + value), std::string_view(where.file));
+  } catch (const toml::parse_error& e) {
+    const bool word = !value.empty() && std::isalpha(static_cast<unsigned char>(value[0])) &&
+                      value.find_first_not_of(
+                          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") ==
+                          std::string::npos;
+    throw InputError(where, path,
+                     fmt::format("the value {} is not valid TOML ({})", value, e.description()),
+                     word ? fmt::format("A string must be quoted, for the shell too: "
+                                        "--set '{}=\"{}\"'",
+                                        path, value)
+                          : "Write the value in TOML syntax: a number (5e-4), an array "
+                            "([0.0, -100.0]), true or false, or a quoted string (\"auto\")");
+  }
+  if (parsed.size() != 1)
+    throw InputError(where, path, fmt::format("the value {} is more than one TOML value", value),
+                     "Give a single value");
+
+  toml::table* target = nullptr;
+  toml::node* node = root.get(parts[0]);
+  if (!table->is_array) {
+    if (node == nullptr) {
+      root.insert(parts[0], toml::table{});
+      node = root.get(parts[0]);
+    }
+    target = node->as_table();
+    if (target == nullptr)
+      throw InputError(where, path, fmt::format("'{}' in the case is not a table", parts[0]),
+                       fmt::format("Write it as a [{}] section", parts[0]));
+  } else {
+    std::vector<std::string> names;
+    if (toml::array* elements = node ? node->as_array() : nullptr) {
+      for (toml::node& element : *elements) {
+        if (element_name(element) == parts[1]) target = element.as_table();
+        names.emplace_back(element_name(element));
+      }
+    }
+    if (target == nullptr)
+      throw InputError(
+          where, path,
+          fmt::format("no {} named '{}'; the {} names are: {}", table->name, parts[1],
+                      header_of(*table),
+                      names.empty() ? "(none)" : fmt::format("{}", fmt::join(names, ", "))),
+          fmt::format("Use the name of an existing {}", header_of(*table)));
+  }
+  // Moving the node keeps its source, "--set ...", which locates any later error in it.
+  parsed.get("v")->visit([&](auto&& v) { target->insert_or_assign(key, std::move(v)); });
+}
+
+// ---------------------------------------------------------------------------------------------
+// TOML -> CaseDef, checking every value once.
+
+/// An accepted interval of numbers, described in messages.
+struct Range {
+  double lo = -kInf;
+  double hi = kInf;
+  bool lo_open = false;
+  bool hi_open = false;
+  bool contains(double v) const {
+    return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  std::string describe() const {
+    if (lo == 0.0 && hi == kInf) return lo_open ? "a positive number" : "a number >= 0";
+    if (lo == -kInf && hi == kInf) return "a number";
+    return fmt::format("a number in {}{}, {}{}", lo_open ? '(' : '[', lo, hi, hi_open ? ')' : ']');
+  }
+};
+constexpr Range kPositive{0.0, kInf, true, false};
+constexpr Range kNonNegative{0.0, kInf, false, false};
+constexpr Range kUnitOpen{0.0, 1.0, true, true};
+
+std::string in_unit(std::string_view unit) {
+  return unit.empty() ? "" : fmt::format(" in {}", unit);
+}
+
+/// A table being read: where it is, and how its keys are named in messages.
+struct Scope {
+  const toml::table* table = nullptr;  // nullptr when the case has no such table
+  const toml::node* anchor = nullptr;  // where to point when a key is missing
+  std::string prefix;                  // "fluid", "body.jet"
+  std::string header;                  // "[fluid]", "[[body]] 'jet'"
+  const toml::node* get(std::string_view key) const { return table ? table->get(key) : nullptr; }
+  std::string dotted(std::string_view key) const { return fmt::format("{}.{}", prefix, key); }
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  CaseDef read(const toml::table& root, const std::string& default_name) const {
+    check_top_level(root);
+    CaseDef def;
+    def.source = source_;
+    read_case(scope(root, "case"), def, default_name);
+    read_fluid(scope(root, "fluid"), def);
+    read_solver(scope(root, "solver"), def.fluid);
+    read_time(scope(root, "time"), def.time);
+    read_domain(scope(root, "domain"), def);
+    read_coupling(scope(root, "coupling"), def.coupling);
+    read_output(scope(root, "output"), def.output);
+    read_bodies(root, def);
+    read_targets(root, def);
+    read_probes(root, def);
+    return def;
+  }
+
+ private:
+  SourceLocation where(const toml::node* n) const {
+    if (n == nullptr) return {source_, 0};
+    const toml::source_region& src = n->source();
+    if (src.path && src.path->rfind("--set ", 0) == 0) return {*src.path, 0};
+    return {source_, static_cast<int>(src.begin.line)};
+  }
+
+  [[noreturn]] void fail(const toml::node* n, const std::string& key, std::string problem,
+                         std::string fix) const {
+    throw InputError(where(n), key, std::move(problem), std::move(fix));
+  }
+
+  /// Fails at the key's value when it is present, else at its table.
+  [[noreturn]] void fail_at(const Scope& s, std::string_view key, std::string problem,
+                            std::string fix) const {
+    const toml::node* n = s.get(key);
+    fail(n ? n : s.anchor, s.dotted(key), std::move(problem), std::move(fix));
+  }
+
+  [[noreturn]] void missing(const Scope& s, std::string_view key, std::string_view example) const {
+    fail(s.anchor, s.dotted(key), fmt::format("is required but missing from {}", s.header),
+         fmt::format("Add {} = {} to {}", key, example, s.header));
+  }
+
+  void check_top_level(const toml::table& root) const {
+    for (auto&& [key, node] : root) {
+      const TableSchema* t = find_table(key.str());
+      if (t == nullptr)
+        fail(&node, std::string(key.str()),
+             fmt::format("{}; the tables are: {}",
+                         node.is_table() ? fmt::format("unknown table [{}]", key.str())
+                                         : fmt::format("unknown top-level key '{}'", key.str()),
+                         table_names()),
+             "Remove it or fix its spelling");
+      if (t->is_array && !node.is_array_of_tables())
+        fail(&node, std::string(key.str()),
+             fmt::format("must be an array of tables [[{}]]", key.str()),
+             fmt::format("Write each {} in its own [[{}]] section", key.str(), key.str()));
+      if (!t->is_array && !node.is_table())
+        fail(&node, std::string(key.str()),
+             fmt::format("must be a table [{}], not {}", key.str(), show(node)),
+             fmt::format("Write it as a [{}] section", key.str()));
+    }
+  }
+
+  void check_keys(const Scope& s, const TableSchema& t) const {
+    for (auto&& [key, node] : *s.table)
+      if (!has_key(t, key.str()))
+        fail(&node, s.dotted(key.str()),
+             fmt::format("unknown key '{}'; the keys of {} are: {}", key.str(), header_of(t),
+                         fmt::join(t.keys, ", ")),
+             "Remove it or fix its spelling");
+  }
+
+  Scope scope(const toml::table& root, std::string_view name) const {
+    const TableSchema& t = *find_table(name);
+    Scope s{root.get_as<toml::table>(name), root.get(name), std::string(name), header_of(t)};
+    if (s.table) check_keys(s, t);
+    return s;
+  }
+
+  /// The elements of [[name]], each named by its `name` key (unique, required).
+  std::vector<Scope> elements(const toml::table& root, std::string_view name) const {
+    std::vector<Scope> scopes;
+    const auto* array = root.get_as<toml::array>(name);
+    if (array == nullptr) return scopes;
+    std::map<std::string, int> lines;
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      const toml::node& element = *array->get(i);
+      Scope s{element.as_table(), &element, fmt::format("{}[{}]", name, i),
+              fmt::format("the [[{}]] at line {}", name, where(&element).line)};
+      const std::string id = text(s, "name", std::nullopt);
+      if (id.empty() || id.find('.') != std::string::npos)
+        fail_at(s, "name", fmt::format("must be a non-empty name without dots, not '{}'", id),
+                fmt::format("Give a name such as \"a\"; it is addressed by --set {}.<name>.<key>",
+                            name));
+      s.prefix = fmt::format("{}.{}", name, id);
+      if (const auto [it, added] = lines.emplace(id, where(&element).line); !added)
+        fail_at(s, "name",
+                fmt::format("'{}' names two [[{}]] (the other at line {})", id, name, it->second),
+                fmt::format("Give each [[{}]] a unique name", name));
+      s.header = fmt::format("[[{}]] '{}'", name, id);
+      check_keys(s, *find_table(name));
+      scopes.push_back(std::move(s));
+    }
+    return scopes;
+  }
+
+  // Typed values. `fallback` is the default; std::nullopt makes the key required.
+
+  double number(const Scope& s, std::string_view key, std::optional<double> fallback, Range r,
+                std::string_view unit, std::string_view example) const {
+    const toml::node* n = s.get(key);
+    if (n == nullptr) {
+      if (fallback) return *fallback;
+      missing(s, key, example);
+    }
+    const std::optional<double> v = as_double(*n);
+    if (!v || !r.contains(*v))
+      fail(n, s.dotted(key),
+           fmt::format("must be {}{}, not {}", r.describe(), in_unit(unit), show(*n)),
+           fmt::format("Set {} to {}, e.g. {} = {}", key, r.describe(), key, example));
+    return *v;
+  }
+
+  /// A number, or "auto" (the default) as std::nullopt.
+  std::optional<double> number_or_auto(const Scope& s, std::string_view key, Range r,
+                                       std::string_view unit, std::string_view example) const {
+    const toml::node* n = s.get(key);
+    if (n == nullptr || n->value<std::string_view>() == "auto") return std::nullopt;
+    const std::optional<double> v = as_double(*n);
+    if (!v || !r.contains(*v))
+      fail(n, s.dotted(key),
+           fmt::format("must be {}{} or \"auto\", not {}", r.describe(), in_unit(unit), show(*n)),
+           fmt::format("Set {} to {}, e.g. {} = {}, or to \"auto\"", key, r.describe(), key,
+                       example));
+    return v;
+  }
+
+  int integer(const Scope& s, std::string_view key, int fallback, int lo,
+              std::string_view example) const {
+    const toml::node* n = s.get(key);
+    if (n == nullptr) return fallback;
+    const auto* i = n->as_integer();
+    if (i == nullptr || i->get() < lo || i->get() > INT_MAX)
+      fail(n, s.dotted(key), fmt::format("must be an integer >= {}, not {}", lo, show(*n)),
+           fmt::format("Set e.g. {} = {}", key, example));
+    return static_cast<int>(i->get());
+  }
+
+  bool boolean(const Scope& s, std::string_view key, bool fallback) const {
+    const toml::node* n = s.get(key);
+    if (n == nullptr) return fallback;
+    if (!n->is_boolean())
+      fail(n, s.dotted(key), fmt::format("must be true or false, not {}", show(*n)),
+           fmt::format("Set {} = true or {} = false", key, key));
+    return n->as_boolean()->get();
+  }
+
+  std::string text(const Scope& s, std::string_view key,
+                   std::optional<std::string> fallback) const {
+    const toml::node* n = s.get(key);
+    if (n == nullptr) {
+      if (fallback) return *fallback;
+      missing(s, key, "\"...\"");
+    }
+    if (!n->is_string())
+      fail(n, s.dotted(key), fmt::format("must be a string, not {}", show(*n)),
+           fmt::format("Quote it: {} = \"...\"", key));
+    return n->as_string()->get();
+  }
+
+  std::string choice(const Scope& s, std::string_view key, std::optional<std::string> fallback,
+                     const std::vector<std::string_view>& allowed) const {
+    const toml::node* n = s.get(key);
+    if (n == nullptr) {
+      if (fallback) return *fallback;
+      missing(s, key, fmt::format("\"{}\"", allowed.front()));
+    }
+    const std::optional<std::string_view> v = n->value<std::string_view>();
+    if (!v || std::find(allowed.begin(), allowed.end(), *v) == allowed.end())
+      fail(n, s.dotted(key),
+           fmt::format("must be \"{}\", not {}", fmt::join(allowed, "\" or \""), show(*n)),
+           fmt::format("Set e.g. {} = \"{}\"", key, allowed.front()));
+    return std::string(*v);
+  }
+
+  Vec2 vec2(const Scope& s, std::string_view key, std::optional<Vec2> fallback,
+            std::string_view unit, std::string_view example) const {
+    const toml::node* n = s.get(key);
+    if (n == nullptr) {
+      if (fallback) return *fallback;
+      missing(s, key, example);
+    }
+    const toml::array* a = n->as_array();
+    std::optional<double> x, y;
+    if (a && a->size() == 2) {
+      x = as_double(*a->get(0));
+      y = as_double(*a->get(1));
+    }
+    if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y))
+      fail(n, s.dotted(key),
+           fmt::format("must be an array of 2 numbers{}, not {}", in_unit(unit), show(*n)),
+           fmt::format("Write it as {} = {}", key, example));
+    return {*x, *y};
+  }
+
+  // The tables.
+
+  void read_case(const Scope& s, CaseDef& def, const std::string& default_name) const {
+    def.name = text(s, "name", default_name);
+    if (def.name.empty())
+      fail_at(s, "name", "must not be empty", "Give the case a name, e.g. name = \"jet_plate\"");
+    text(s, "description", "");  // for people: checked, not kept
+  }
+
+  void read_fluid(const Scope& s, CaseDef& def) const {
+    fluid::FluidDef& f = def.fluid;
+    f.density = number(s, "density", f.density, kPositive, "kg/m^3", "1000.0");
+    f.viscosity = number(s, "viscosity", f.viscosity, kPositive, "Pa s", "1.0e-3");
+    f.gravity = vec2(s, "gravity", f.gravity, "m/s^2", "[0.0, -9.81]");
+    f.spacing = number(s, "spacing", std::nullopt, kPositive, "m", "1.0e-3");
+    f.alpha = number(s, "alpha", f.alpha, kPositive, "multiples of h", "1.2");
+    f.omega = number(s, "omega", f.omega, kPositive, "", "0.5");
+    f.gamma = number(s, "gamma", f.gamma, kUnitOpen, "multiples of h", "0.5");
+    const Range below_alpha{0.0, f.alpha, true, true};
+    f.contact_distance =
+        number(s, "contact_distance", f.contact_distance, kPositive, "multiples of h", "0.6");
+    if (!below_alpha.contains(f.contact_distance))
+      fail(s.get("contact_distance") ? s.get("contact_distance") : s.get("alpha"),
+           s.dotted("contact_distance"),
+           fmt::format("must be {} (below alpha = {}), not {}", below_alpha.describe(), f.alpha,
+                       f.contact_distance),
+           "Set contact_distance below alpha, e.g. contact_distance = 0.6 with alpha = 1.2");
+    const std::optional<double> u = number_or_auto(s, "scaling_velocity", kPositive, "m/s", "10.0");
+    def.scaling_velocity_auto = !u.has_value();
+    f.scaling_velocity = u.value_or(0.0);
+    f.wall_condition = choice(s, "wall_condition", "no_slip", {"no_slip", "free_slip"}) == "no_slip"
+                           ? fluid::WallCondition::no_slip
+                           : fluid::WallCondition::free_slip;
+  }
+
+  void read_solver(const Scope& s, fluid::FluidDef& f) const {
+    f.picard_tolerance = number(s, "picard_tolerance", f.picard_tolerance, kUnitOpen, "", "1.0e-6");
+    f.picard_max_iterations = integer(s, "picard_max_iterations", f.picard_max_iterations, 1, "10");
+    choice(s, "linear_solver", "umfpack", {"umfpack"});
+    f.linear_solver = fluid::LinearSolverKind::umfpack;
+  }
+
+  void read_time(const Scope& s, TimeDef& t) const {
+    t.dt = number_or_auto(s, "dt", kPositive, "s", "1.0e-5");
+    t.end = number_or_auto(s, "end", kPositive, "s", "0.02");
+    t.max_retries = integer(s, "max_retries", t.max_retries, 0, "4");
+  }
+
+  void read_domain(const Scope& s, CaseDef& def) const {
+    const toml::node* n = s.get("box");
+    def.domain_auto = n == nullptr || n->value<std::string_view>() == "auto";
+    if (def.domain_auto) return;
+    const toml::array* a = n->as_array();
+    std::optional<Vec2> lo, hi;
+    auto corner = [](const toml::node* c) -> std::optional<Vec2> {
+      const toml::array* xy = c ? c->as_array() : nullptr;
+      if (!xy || xy->size() != 2) return std::nullopt;
+      const std::optional<double> x = as_double(*xy->get(0)), y = as_double(*xy->get(1));
+      if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y)) return std::nullopt;
+      return Vec2{*x, *y};
+    };
+    if (a && a->size() == 2) {
+      lo = corner(a->get(0));
+      hi = corner(a->get(1));
+    }
+    const std::string fix =
+        "Write box = [[xmin, ymin], [xmax, ymax]] in m, e.g. "
+        "box = [[-0.3, -0.2], [0.3, 0.3]], or box = \"auto\"";
+    if (!lo || !hi)
+      fail(n, "domain.box",
+           fmt::format("must be [[xmin, ymin], [xmax, ymax]] in m or \"auto\", not {}", show(*n)),
+           fix);
+    if (!(lo->x < hi->x && lo->y < hi->y))
+      fail(n, "domain.box", fmt::format("must have xmin < xmax and ymin < ymax, not {}", show(*n)),
+           fix);
+    def.fluid.domain = {*lo, *hi};
+  }
+
+  void read_coupling(const Scope& s, CouplingDef& c) const {
+    c.scheme = choice(s, "scheme", c.scheme, {"one_way"});
+  }
+
+  void read_output(const Scope& s, OutputDef& o) const {
+    o.vtk_interval = number(s, "vtk_interval", o.vtk_interval, kNonNegative, "s", "1.0e-3");
+    o.progress = boolean(s, "progress", o.progress);
+  }
+
+  void read_bodies(const toml::table& root, CaseDef& def) const {
+    for (const Scope& s : elements(root, "body")) {
+      BodyDef b;
+      b.where = where(s.anchor);
+      b.name = s.prefix.substr(std::string_view("body.").size());
+      b.shape = choice(s, "shape", std::nullopt, {"rectangle"});
+      b.center = vec2(s, "center", std::nullopt, "m", "[0.0, 0.051]");
+      b.size = vec2(s, "size", std::nullopt, "m", "[0.020, 0.100]");
+      if (!(b.size.x > 0.0 && b.size.y > 0.0))
+        fail_at(s, "size",
+                fmt::format("must be positive (width, height) in m, not {}", show(*s.get("size"))),
+                "Set size = [width, height], e.g. size = [0.020, 0.100]");
+      b.velocity = vec2(s, "velocity", b.velocity, "m/s", "[0.0, -10.0]");
+      def.bodies.push_back(std::move(b));
+    }
+    if (def.bodies.empty())
+      throw InputError(where(root.get("body")), "body",
+                       "the case has no [[body]]: there is no fluid",
+                       "Add a [[body]] with name, shape, center and size");
+  }
+
+  void read_targets(const toml::table& root, CaseDef& def) const {
+    for (const Scope& s : elements(root, "target")) {
+      TargetDef t;
+      t.where = where(s.anchor);
+      t.name = s.prefix.substr(std::string_view("target.").size());
+      t.type = choice(s, "type", std::nullopt, {"rigid_plate"});
+      t.start = vec2(s, "start", std::nullopt, "m", "[-0.1, 0.0]");
+      t.end = vec2(s, "end", std::nullopt, "m", "[0.1, 0.0]");
+      if (t.start.x == t.end.x && t.start.y == t.end.y)
+        fail_at(s, "end", "is the same point as start", "Give the plate two distinct ends");
+      if (s.get("node_spacing"))
+        t.node_spacing = number(s, "node_spacing", std::nullopt, kPositive, "m", "1.0e-3");
+      def.targets.push_back(std::move(t));
+    }
+  }
+
+  void read_probes(const toml::table& root, CaseDef& def) const {
+    for (const Scope& s : elements(root, "probe")) {
+      ProbeDef p;
+      p.where = where(s.anchor);
+      p.name = s.prefix.substr(std::string_view("probe.").size());
+      p.type = choice(s, "type", p.type, {"point", "line"});
+      p.target = text(s, "target", std::nullopt);
+      const bool known = std::any_of(def.targets.begin(), def.targets.end(),
+                                     [&](const TargetDef& t) { return t.name == p.target; });
+      if (!known) {
+        std::vector<std::string> names;
+        for (const TargetDef& t : def.targets) names.push_back(t.name);
+        fail_at(s, "target",
+                fmt::format("names no target: '{}'; the targets are: {}", p.target,
+                            names.empty() ? "(none)" : fmt::format("{}", fmt::join(names, ", "))),
+                "Set target to the name of a [[target]]");
+      }
+      const bool point = p.type == "point";
+      const std::string_view unused = point ? "times" : "at";
+      if (s.get(unused))
+        fail_at(s, unused, fmt::format("is not used by a {} probe", p.type),
+                "Remove it: a point probe takes `at`, a line probe `times`");
+      if (point) {
+        p.at = vec2(s, "at", std::nullopt, "m", "[0.0, 0.0]");
+      } else {
+        const toml::node* n = s.get("times");
+        if (n == nullptr) missing(s, "times", "[0.005]");
+        const toml::array* a = n->as_array();
+        bool ok = a && !a->empty();
+        for (std::size_t i = 0; ok && i < a->size(); ++i) {
+          const std::optional<double> t = as_double(*a->get(i));
+          ok = t && kNonNegative.contains(*t);
+          if (ok) p.times.push_back(*t);
+        }
+        if (!ok)
+          fail(n, s.dotted("times"),
+               fmt::format("must be a non-empty array of times >= 0 in s, not {}", show(*n)),
+               "Write e.g. times = [0.005]");
+      }
+      def.probes.push_back(std::move(p));
+    }
+  }
+
+  std::string source_;
+};
+
+CaseDef read_case_text(const std::string& text, const std::string& source,
+                       const std::string& default_name, const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(std::string_view(text), std::string_view(source));
+  } catch (const toml::parse_error& e) {
+    throw InputError({source, static_cast<int>(e.source().begin.line)}, "",
+                     fmt::format("TOML syntax error: {}", e.description()),
+                     "Fix the syntax on this line (TOML: https://toml.io)");
+  }
+  for (const std::string& o : overrides) apply_override(root, o);
+  return Reader(source).read(root, default_name);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Geometry, for resolve_case.
+
+Box box_of(const BodyDef& b) {
+  return {b.center - 0.5 * b.size, b.center + 0.5 * b.size};
+}
+
+double distance_to_box(Vec2 p, const Box& b) {
+  const double dx = std::max({b.lo.x - p.x, 0.0, p.x - b.hi.x});
+  const double dy = std::max({b.lo.y - p.y, 0.0, p.y - b.hi.y});
+  return std::hypot(dx, dy);
+}
+
+/// Whether the segment [a, b] meets the box (Liang-Barsky clipping).
+bool segment_meets_box(Vec2 a, Vec2 b, const Box& box) {
+  const Vec2 d = b - a;
+  const double p[4] = {-d.x, d.x, -d.y, d.y};
+  const double q[4] = {a.x - box.lo.x, box.hi.x - a.x, a.y - box.lo.y, box.hi.y - a.y};
+  double t0 = 0.0, t1 = 1.0;
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return false;
+    } else if (p[i] < 0.0) {
+      t0 = std::max(t0, q[i] / p[i]);
+    } else {
+      t1 = std::min(t1, q[i] / p[i]);
+    }
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+/// The distance between a box and the segment [a, b], m; 0 when they meet.
+double distance_box_segment(const Box& box, Vec2 a, Vec2 b) {
+  if (segment_meets_box(a, b, box)) return 0.0;
+  double d = std::min(distance_to_box(a, box), distance_to_box(b, box));
+  for (Vec2 c : {box.lo, box.hi, Vec2{box.lo.x, box.hi.y}, Vec2{box.hi.x, box.lo.y}})
+    d = std::min(d, distance_to_segment(c, a, b));
+  return d;
+}
+
+/// The gap between a body and the nearest target, m; 0 when there is no target.
+double gap_to_targets(const BodyDef& b, const std::vector<TargetDef>& targets) {
+  if (targets.empty()) return 0.0;
+  double gap = kInf;
+  for (const TargetDef& t : targets)
+    gap = std::min(gap, distance_box_segment(box_of(b), t.start, t.end));
+  return gap;
+}
+
+std::string key_of(const BodyDef& b) {
+  return "body." + b.name;
+}
+
+void check_bodies(const CaseDef& def) {
+  const double h = def.fluid.spacing;
+  for (const BodyDef& b : def.bodies) {
+    if (b.size.x < h || b.size.y < h)
+      throw InputError(
+          b.where, key_of(b),
+          fmt::format("is empty: its size [{}, {}] m has a side under the spacing h = {} m, "
+                      "so it holds no particle",
+                      b.size.x, b.size.y, h),
+          "Make both sides of size at least one spacing, or reduce fluid.spacing");
+    for (const TargetDef& t : def.targets) {
+      const double d = distance_box_segment(box_of(b), t.start, t.end);
+      if (d < 0.5 * h)
+        throw InputError(
+            b.where, key_of(b),
+            fmt::format("overlaps target '{}': its gap to the wall is {:.4g} m, under half "
+                        "a spacing ({} m)",
+                        t.name, d, 0.5 * h),
+            "Move the body (its center) so that it clears the target by at least half a "
+            "spacing, e.g. one spacing");
+    }
+  }
+}
+
+Box auto_domain(const CaseDef& def) {
+  Box box = box_of(def.bodies.front());
+  auto grow = [&](Vec2 p) {
+    box.lo = {std::min(box.lo.x, p.x), std::min(box.lo.y, p.y)};
+    box.hi = {std::max(box.hi.x, p.x), std::max(box.hi.y, p.y)};
+  };
+  for (const BodyDef& b : def.bodies) grow(box_of(b).lo), grow(box_of(b).hi);
+  for (const TargetDef& t : def.targets) grow(t.start), grow(t.end);
+  const double margin = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
+  return {box.lo - Vec2{margin, margin}, box.hi + Vec2{margin, margin}};
+}
+
+// ---------------------------------------------------------------------------------------------
+// CaseDef -> TOML
+
+/// A double as TOML text that reads back exactly (shortest round-trip form, always a float).
+std::string num(double v) {
+  std::string s = fmt::format("{}", v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string vec(Vec2 v) {
+  return fmt::format("[{}, {}]", num(v.x), num(v.y));
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      out += fmt::format("\\u{:04X}", static_cast<unsigned char>(c));
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string num_or_auto(const std::optional<double>& v) {
+  return v ? num(*v) : "\"auto\"";
+}
+
+}  // namespace
+
+CaseDef read_case_file(const std::filesystem::path& path,
+                       const std::vector<std::string>& overrides) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError({name, 0}, "",
+                     std::filesystem::exists(path, ec) ? "the case file is not a regular file"
+                                                       : "no such case file",
+                     "Check the path; `gannet run` with no case file runs the default case");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in || !text)
+    throw InputError({name, 0}, "", "cannot read the case file", "Check its permissions");
+  return read_case_text(text.str(), name, path.stem().string(), overrides);
+}
+
+CaseDef read_case_string(const std::string& text, const std::string& source,
+                         const std::vector<std::string>& overrides) {
+  return read_case_text(text, source, "default", overrides);
+}
+
+CaseDef resolve_case(CaseDef def) {
+  const SourceLocation file{def.source, 0};
+  check_bodies(def);
+  if (def.domain_auto) {
+    def.fluid.domain = auto_domain(def);
+    def.domain_auto = false;
+  }
+  for (const BodyDef& b : def.bodies) {
+    const Box box = box_of(b);
+    if (!def.fluid.domain.contains(box.lo) || !def.fluid.domain.contains(box.hi))
+      throw InputError(b.where, key_of(b), "lies (at least partly) outside the domain box",
+                       "Enlarge [domain] box, or set box = \"auto\"");
+  }
+  for (const ProbeDef& p : def.probes) {
+    if (p.type != "point") continue;
+    const auto t = std::find_if(def.targets.begin(), def.targets.end(),
+                                [&](const TargetDef& x) { return x.name == p.target; });
+    if (t == def.targets.end())
+      throw InputError(p.where, "probe." + p.name + ".target",
+                       fmt::format("names no target: '{}'", p.target),
+                       "Set target to the name of a [[target]]");
+    const double d = distance_to_segment(p.at, t->start, t->end);
+    if (d > 2.0 * def.fluid.spacing)
+      throw InputError(p.where, "probe." + p.name + ".at",
+                       fmt::format("is {:.4g} m from target '{}', farther than 2 spacings ({} m)",
+                                   d, t->name, 2.0 * def.fluid.spacing),
+                       "Put the probe on the target's wall");
+  }
+  for (TargetDef& t : def.targets)
+    if (!t.node_spacing) t.node_spacing = def.fluid.spacing;
+
+  double u0 = 0.0;
+  for (const BodyDef& b : def.bodies) u0 = std::max(u0, norm(b.velocity));
+  if (def.scaling_velocity_auto) {
+    if (u0 == 0.0)
+      throw InputError(file, "fluid.scaling_velocity",
+                       "is \"auto\" (the impact speed), but no body moves",
+                       "Set [fluid] scaling_velocity in m/s, e.g. scaling_velocity = 1.0");
+    def.fluid.scaling_velocity = u0;
+    def.scaling_velocity_auto = false;
+  }
+  if (!def.time.dt) {
+    if (u0 == 0.0)
+      throw InputError(file, "time.dt", "is \"auto\" (h / (3 u0)), but no body moves",
+                       "Set [time] dt in s, e.g. dt = 1.0e-4");
+    def.time.dt = def.fluid.spacing / (3.0 * u0);
+  }
+  if (!def.time.end) {
+    if (u0 == 0.0)
+      throw InputError(file, "time.end",
+                       "is \"auto\" (first contact + 1.2 H/u0), but no body moves",
+                       "Set [time] end in s, e.g. end = 0.01");
+    double end = 0.0;
+    for (const BodyDef& b : def.bodies) {
+      const double speed = norm(b.velocity);
+      if (speed == 0.0) continue;
+      const Vec2 d = (1.0 / speed) * b.velocity;
+      const double extent = std::abs(b.size.x * d.x) + std::abs(b.size.y * d.y);
+      end = std::max(end, (gap_to_targets(b, def.targets) + 1.2 * extent) / speed);
+    }
+    def.time.end = end;
+  }
+  return def;
+}
+
+std::string to_toml(const CaseDef& def) {
+  const fluid::FluidDef& f = def.fluid;
+  std::string s = fmt::format("# gannet case {}, every value explicit, read from {}. SI units.\n",
+                              quoted(def.name), quoted(def.source));
+  auto line = [&](std::string_view key, const std::string& value, std::string_view comment = {}) {
+    s += comment.empty() ? fmt::format("{} = {}\n", key, value)
+                         : fmt::format("{} = {}  # {}\n", key, value, comment);
+  };
+  s += "\n[case]\n";
+  line("name", quoted(def.name));
+  s += "\n[fluid]\n";
+  line("density", num(f.density), "kg/m^3");
+  line("viscosity", num(f.viscosity), "Pa s");
+  line("gravity", vec(f.gravity), "m/s^2");
+  line("spacing", num(f.spacing), "h, m");
+  line("alpha", num(f.alpha), "multiple of h");
+  line("omega", num(f.omega));
+  line("gamma", num(f.gamma), "multiple of h");
+  line("contact_distance", num(f.contact_distance), "multiple of h");
+  line("scaling_velocity", def.scaling_velocity_auto ? "\"auto\"" : num(f.scaling_velocity), "m/s");
+  line("wall_condition",
+       f.wall_condition == fluid::WallCondition::no_slip ? "\"no_slip\"" : "\"free_slip\"");
+  s += "\n[solver]\n";
+  line("picard_tolerance", num(f.picard_tolerance));
+  line("picard_max_iterations", fmt::format("{}", f.picard_max_iterations));
+  line("linear_solver", "\"umfpack\"");
+  s += "\n[time]\n";
+  line("dt", num_or_auto(def.time.dt), "s");
+  line("end", num_or_auto(def.time.end), "s");
+  line("max_retries", fmt::format("{}", def.time.max_retries));
+  s += "\n[domain]\n";
+  line("box",
+       def.domain_auto ? "\"auto\"" : fmt::format("[{}, {}]", vec(f.domain.lo), vec(f.domain.hi)),
+       "m");
+  s += "\n[coupling]\n";
+  line("scheme", quoted(def.coupling.scheme));
+  s += "\n[output]\n";
+  line("vtk_interval", num(def.output.vtk_interval), "s");
+  line("progress", def.output.progress ? "true" : "false");
+  for (const BodyDef& b : def.bodies) {
+    s += "\n[[body]]\n";
+    line("name", quoted(b.name));
+    line("shape", quoted(b.shape));
+    line("center", vec(b.center), "m");
+    line("size", vec(b.size), "m");
+    line("velocity", vec(b.velocity), "m/s");
+  }
+  for (const TargetDef& t : def.targets) {
+    s += "\n[[target]]\n";
+    line("name", quoted(t.name));
+    line("type", quoted(t.type));
+    line("start", vec(t.start), "m");
+    line("end", vec(t.end), "m");
+    if (t.node_spacing) line("node_spacing", num(*t.node_spacing), "m");
+  }
+  for (const ProbeDef& p : def.probes) {
+    s += "\n[[probe]]\n";
+    line("name", quoted(p.name));
+    line("type", quoted(p.type));
+    line("target", quoted(p.target));
+    if (p.type == "point") {
+      line("at", vec(p.at), "m");
+    } else {
+      std::vector<std::string> times;
+      for (const double t : p.times) times.push_back(num(t));
+      line("times", fmt::format("[{}]", fmt::join(times, ", ")), "s");
+    }
+  }
+  return s;
+}
+
+}  // namespace gannet::cases

@@ -1,0 +1,126 @@
+// The gannet command line. Each subcommand is a pair: setup_<name> declares its options, and
+// <name>_command runs it. main dispatches and maps every error to an exit code (DESIGN.md).
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cases/case_reader.hpp"
+#include "cases/default_case.hpp"
+#include "cases/runner.hpp"
+#include "common/error.hpp"
+
+namespace {
+
+using namespace gannet;
+
+constexpr const char* kVersion = "0.1.0";  // keep equal to project(VERSION) in CMakeLists.txt
+
+// ---------------------------------------------------------------------------------------------
+// gannet run [CASE.toml] [--set PATH=VALUE]... [--out DIR]
+
+struct RunOptions {
+  std::string case_file;               // empty: the built-in default case
+  std::vector<std::string> overrides;  // "PATH=VALUE", applied in order
+  std::string out_dir = "out";
+};
+
+CLI::App* setup_run(CLI::App& app, RunOptions& opt) {
+  CLI::App* run = app.add_subcommand("run", "Run a case (the built-in default case without CASE)");
+  run->add_option("case", opt.case_file,
+                  fmt::format("The case file (TOML). Without one, the built-in {}: a water jet "
+                              "on a rigid plate (Cerquaglia et al. 2017, sec. 3.1)",
+                              cases::kDefaultCaseName))
+      ->type_name("CASE.toml");
+  run->add_option("--set", opt.overrides,
+                  "Override a value of the case, before it is checked. PATH is dotted; an array "
+                  "of tables is addressed by its name (body.jet.velocity). VALUE is TOML: a "
+                  "number, an array, true/false or a quoted string. Repeatable")
+      ->type_name("PATH=VALUE")
+      ->allow_extra_args(false);
+  run->add_option("--out", opt.out_dir, "The output folder, created if needed")
+      ->type_name("DIR")
+      ->capture_default_str();
+  run->footer(
+      "Exit codes:\n"
+      "  0  success\n"
+      "  2  bad input: the message names the file, line and key; nothing is run\n"
+      "  3  numerical failure that a smaller time step did not cure; the last good state is "
+      "written\n"
+      "\n"
+      "Examples:\n"
+      "  gannet run\n"
+      "  gannet run cases/jet_plate.toml --set body.jet.velocity=[0,-100] --set time.end=0.002\n"
+      "  gannet run case.toml --set 'fluid.wall_condition=\"free_slip\"' --out results/");
+  return run;
+}
+
+/// Creates `dir` and checks that a file can be written in it. Throws InputError.
+void check_out_dir(const std::filesystem::path& dir) {
+  const SourceLocation where{"--out " + dir.string(), 0};
+  const std::string fix = "Choose a folder that you can write, with --out DIR";
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError(where, "",
+                     fmt::format("cannot create the output folder '{}': {}", dir.string(),
+                                 ec ? ec.message() : "a file of that name exists"),
+                     fix);
+  const std::filesystem::path probe = dir / ".gannet_write_test";
+  std::ofstream(probe) << "gannet\n";
+  const bool written = std::filesystem::file_size(probe, ec) > 0 && !ec;
+  std::filesystem::remove(probe, ec);
+  if (!written)
+    throw InputError(where, "", fmt::format("cannot write in the output folder '{}'", dir.string()),
+                     fix);
+}
+
+int run_command(const RunOptions& opt) {
+  const cases::CaseDef def = cases::resolve_case(
+      opt.case_file.empty()
+          ? cases::read_case_string(cases::kDefaultCaseText,
+                                    fmt::format("<default case {}>", cases::kDefaultCaseName),
+                                    opt.overrides)
+          : cases::read_case_file(opt.case_file, opt.overrides));
+  check_out_dir(opt.out_dir);
+  return cases::run_case(def, opt.out_dir);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "gannet: PFEM simulation of soft bodies (a bird, modelled as water) striking "
+      "aircraft structures, in 2D"};
+  app.set_version_flag("--version", fmt::format("gannet {}", kVersion));
+  app.require_subcommand(1);
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return fmt::format("gannet: error: {}\nRun with --help for more information.\n", e.what());
+  });
+  RunOptions run_options;
+  const CLI::App* run = setup_run(app, run_options);
+
+  try {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e) == 0 ? kExitSuccess : kExitBadInput;  // --help and --version give 0
+    }
+    if (run->parsed()) return run_command(run_options);
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    std::cerr << "gannet: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const NumericalError& e) {
+    std::cerr << "gannet: numerical failure: " << e.what() << "\n";
+    return kExitNumerical;
+  } catch (const std::exception& e) {
+    std::cerr << "gannet: internal error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}

@@ -1,0 +1,265 @@
+#include "cases/runner.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+#include "cases/case_reader.hpp"
+#include "cases/scenario.hpp"
+#include "common/atomic_file.hpp"
+#include "postproc/history.hpp"
+#include "postproc/profile.hpp"
+#include "postproc/vtk_output.hpp"
+
+namespace gannet::cases {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+/// A probe resolved to wall-node indices of the fluid's wall arrays.
+struct ResolvedProbe {
+  const ProbeDef* def;
+  std::size_t node = 0;                ///< point probe: the wall node nearest `at`
+  std::size_t first = 0, last = 0;     ///< line probe: the target's nodes [first, last)
+  std::size_t next_time = 0;           ///< line probe: index of the next time to write
+};
+
+/// Everything a run writes into its output folder (DESIGN.md "What a run writes").
+class RunOutput {
+ public:
+  RunOutput(const CaseDef& def, const coupling::Simulation& sim, fs::path dir)
+      : def_(def), sim_(sim), dir_(std::move(dir)), history_(history_columns()) {
+    fs::create_directories(dir_ / "vtk");
+    fs::create_directories(dir_ / "profiles");
+    resolve_probes();
+  }
+
+  /// Appends the history row of the current state; writes due line profiles.
+  void record(long step, double dt, int picard_iterations) {
+    const auto& fluid = sim_.fluid();
+    std::vector<double> row{static_cast<double>(step), sim_.time(), dt,
+                            static_cast<double>(fluid.particles().size()),
+                            static_cast<double>(fluid.mesh().triangles.size()),
+                            static_cast<double>(fluid.mesh().fragment_count), fluid.area(),
+                            fluid.kinetic_energy(), static_cast<double>(picard_iterations)};
+    for (const auto& t : sim_.targets())
+      for (const auto& r : t->report()) row.push_back(r.value);
+    const auto& loads = fluid.wall_loads();
+    for (auto& probe : probes_) {
+      if (probe.def->type == "point") {
+        row.push_back(loads.p[probe.node]);
+        continue;
+      }
+      while (probe.next_time < probe.def->times.size() &&
+             sim_.time() >= probe.def->times[probe.next_time] - 0.5 * dt)
+        write_profile(probe, probe.def->times[probe.next_time++]);
+    }
+    history_.add_row(row);
+  }
+
+  /// Writes a VTK frame, fragments.csv rows and history.csv.
+  void write_frame() {
+    const auto& fluid = sim_.fluid();
+    const auto& P = fluid.particles();
+    const auto& mesh = fluid.mesh();
+    const auto& walls = fluid.walls();
+    const auto& loads = fluid.wall_loads();
+    const std::size_t np = P.size(), nw = walls.size();
+    std::vector<double> x(P.x), y(P.y), vx(P.vx), vy(P.vy), p(P.p);
+    x.insert(x.end(), walls.x.begin(), walls.x.end());
+    y.insert(y.end(), walls.y.begin(), walls.y.end());
+    vx.insert(vx.end(), walls.vx.begin(), walls.vx.end());
+    vy.insert(vy.end(), walls.vy.begin(), walls.vy.end());
+    p.insert(p.end(), loads.p.begin(), loads.p.end());
+    std::vector<std::uint8_t> free(np + nw, 0);
+    std::vector<int> fragment(np + nw, -1);
+    for (std::size_t i = 0; i < np; ++i) free[i] = (P.flags[i] & fluid::kFreeSurface) != 0;
+    for (std::size_t i = 0; i < np && i < mesh.fragment.size(); ++i) fragment[i] = mesh.fragment[i];
+    std::vector<int> triangles;
+    triangles.reserve(3 * mesh.triangles.size());
+    for (const auto& t : mesh.triangles) triangles.insert(triangles.end(), t.begin(), t.end());
+
+    const std::string fluid_file = fmt::format("vtk/fluid_{:06d}.vtu", frames_);
+    postproc::write_fluid_vtu(dir_ / fluid_file, {x, y, vx, vy, p, free, fragment, triangles});
+    fluid_series_.add(sim_.time(), fluid_file);
+    fluid_series_.write(dir_ / "fluid.pvd");
+
+    std::vector<postproc::Polyline> lines;
+    for (std::size_t k = 0; k < sim_.targets().size(); ++k) {
+      const auto& target = *sim_.targets()[k];
+      const auto geometry = target.wall();
+      const std::size_t b = sim_.wall_offset(k), e = sim_.wall_offset(k + 1);
+      lines.push_back({target.name(), geometry.x, geometry.y, geometry.closed,
+                       {loads.fx.begin() + b, loads.fx.begin() + e}, {loads.fy.begin() + b, loads.fy.begin() + e}});
+    }
+    if (!lines.empty()) {
+      const std::string targets_file = fmt::format("vtk/targets_{:06d}.vtp", frames_);
+      postproc::write_polylines_vtp(dir_ / targets_file, lines);
+      target_series_.add(sim_.time(), targets_file);
+      target_series_.write(dir_ / "targets.pvd");
+    }
+    append_fragments();
+    history_.write(dir_ / "history.csv");
+    ++frames_;
+  }
+
+ private:
+  std::vector<std::string> history_columns() const {
+    std::vector<std::string> c{"step", "t", "dt", "particles", "elements", "fragments", "area",
+                               "kinetic_energy", "picard_iterations"};
+    for (const auto& t : sim_.targets())
+      for (const auto& r : t->report()) c.push_back(t->name() + "." + r.key);
+    for (const auto& p : def_.probes)
+      if (p.type == "point") c.push_back(p.name + ".p");
+    return c;
+  }
+
+  void resolve_probes() {
+    const auto& walls = sim_.fluid().walls();
+    for (const auto& probe : def_.probes) {
+      std::size_t k = 0;
+      while (k < def_.targets.size() && def_.targets[k].name != probe.target) ++k;
+      ResolvedProbe r{&probe};
+      r.first = sim_.wall_offset(k), r.last = sim_.wall_offset(k + 1);
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t j = r.first; j < r.last; ++j) {
+        const double d = std::hypot(walls.x[j] - probe.at.x, walls.y[j] - probe.at.y);
+        if (d < best) best = d, r.node = j;
+      }
+      probes_.push_back(r);
+    }
+  }
+
+  void write_profile(const ResolvedProbe& probe, double time) {
+    const auto& walls = sim_.fluid().walls();
+    const auto& loads = sim_.fluid().wall_loads();
+    std::vector<double> s, x, y, p;
+    for (std::size_t j = probe.first; j < probe.last; ++j) {
+      s.push_back(j == probe.first ? 0.0
+                                   : s.back() + std::hypot(walls.x[j] - walls.x[j - 1], walls.y[j] - walls.y[j - 1]));
+      x.push_back(walls.x[j]), y.push_back(walls.y[j]), p.push_back(loads.p[j]);
+    }
+    postproc::write_profile_csv(dir_ / "profiles" / postproc::profile_file_name(probe.def->name, time), s, x,
+                                y, p);
+  }
+
+  /// Fragment statistics of the current state: t,id,particles,area,cx,cy,vx,vy.
+  void append_fragments() {
+    const auto& fluid = sim_.fluid();
+    const auto& P = fluid.particles();
+    const auto& mesh = fluid.mesh();
+    const std::size_t nf = static_cast<std::size_t>(mesh.fragment_count);
+    std::vector<double> count(nf, 0), area(nf, 0), cx(nf, 0), cy(nf, 0), vx(nf, 0), vy(nf, 0);
+    for (std::size_t i = 0; i < P.size() && i < mesh.fragment.size(); ++i) {
+      const int f = mesh.fragment[i];
+      if (f < 0) continue;
+      count[f] += 1, vx[f] += P.vx[i], vy[f] += P.vy[i];
+    }
+    const auto& walls = fluid.walls();
+    auto X = [&](int n) {
+      return mesh.is_wall(n) ? Vec2{walls.x[n - P.size()], walls.y[n - P.size()]} : Vec2{P.x[n], P.y[n]};
+    };
+    for (const auto& t : mesh.triangles) {
+      int f = -1;
+      for (int n : t)
+        if (!mesh.is_wall(n)) f = mesh.fragment[n];
+      const Vec2 a = X(t[0]), b = X(t[1]), c = X(t[2]);
+      const double A = fluid::signed_area(a.x, a.y, b.x, b.y, c.x, c.y);
+      area[f] += A, cx[f] += A * (a.x + b.x + c.x) / 3.0, cy[f] += A * (a.y + b.y + c.y) / 3.0;
+    }
+    for (std::size_t f = 0; f < nf; ++f)
+      fragments_ += fmt::format("{},{},{},{},{},{},{},{}\n", sim_.time(), f, count[f], area[f],
+                                area[f] > 0 ? cx[f] / area[f] : 0.0, area[f] > 0 ? cy[f] / area[f] : 0.0,
+                                count[f] > 0 ? vx[f] / count[f] : 0.0, count[f] > 0 ? vy[f] / count[f] : 0.0);
+    write_file_atomically(dir_ / "fragments.csv", "t,id,particles,area,cx,cy,vx,vy\n" + fragments_);
+  }
+
+  const CaseDef& def_;
+  const coupling::Simulation& sim_;
+  fs::path dir_;
+  postproc::History history_;
+  postproc::PvdSeries fluid_series_, target_series_;
+  std::vector<ResolvedProbe> probes_;
+  std::string fragments_;
+  int frames_ = 0;
+};
+
+/// The progress line: steps, simulated time, time per step, ETA.
+class Progress {
+ public:
+  Progress(bool enabled, double end_time) : enabled_(enabled), end_(end_time), tty_(::isatty(2) != 0) {}
+  void update(long step, double t, bool last) {
+    if (!enabled_) return;
+    const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (!last && wall - printed_ < (tty_ ? 0.25 : 5.0)) return;
+    printed_ = wall;
+    const double eta = t > 0 ? wall * (end_ - t) / t : 0.0;
+    std::fprintf(stderr, "%sstep %6ld  t = %.4e / %.4e s  %7.2f ms/step  ETA %6.1f s%s", tty_ ? "\r" : "",
+                 step, t, end_, 1e3 * wall / static_cast<double>(std::max(step, 1L)), eta,
+                 tty_ && !last ? "" : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  double end_;
+  bool tty_;
+  Clock::time_point start_ = Clock::now();
+  double printed_ = -1e9;
+};
+
+}  // namespace
+
+int run_case(const CaseDef& def, const fs::path& out_dir) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec)
+    throw InputError({"--out", 0}, "", fmt::format("cannot create the output folder '{}': {}", out_dir.string(),
+                                                   ec.message()),
+                     "Choose a writable folder with --out DIR");
+  write_file_atomically(out_dir / "case.resolved.toml", to_toml(def));
+
+  auto sim = build_simulation(def);
+  sim->initialize();
+  RunOutput output(def, *sim, out_dir);
+  output.record(0, 0.0, 0);
+  output.write_frame();
+  const double interval = def.output.vtk_interval;
+  double next_frame = interval;
+  Progress progress(def.output.progress, def.time.end.value());
+  try {
+    while (sim->is_ongoing()) {
+      const coupling::StepReport r = sim->advance();
+      output.record(r.step, r.dt, r.fluid.picard_iterations);
+      if (std::getenv("GANNET_DEBUG"))
+        std::fprintf(stderr, "DBG %ld t=%.4e it=%d inc=%.2e add=%d rem=%d wall=%d A0=%.8e Ar=%.8e Am=%.8e\n",
+                     r.step, r.time, r.fluid.picard_iterations, r.fluid.picard_increment, r.fluid.added,
+                     r.fluid.removed, r.fluid.wall_corrections, 0.0, r.fluid.area_remeshed, r.fluid.area_moved);
+      const bool last = !sim->is_ongoing();
+      if (last || (interval > 0.0 && sim->time() >= next_frame - 0.5 * r.dt)) {
+        output.write_frame();
+        while (interval > 0.0 && next_frame <= sim->time() + 0.5 * r.dt) next_frame += interval;
+      }
+      progress.update(r.step, sim->time(), last);
+    }
+  } catch (const NumericalError& e) {
+    output.write_frame();
+    std::fprintf(stderr, "\ngannet: numerical failure: %s\n"
+                         "The last good state (t = %.6g s) is written in %s.\n",
+                 e.what(), sim->time(), out_dir.string().c_str());
+    return kExitNumerical;
+  }
+  sim->finalize();
+  std::fprintf(stderr, "gannet: %s done: %ld steps to t = %.6g s; results in %s\n", def.name.c_str(),
+               sim->steps(), sim->time(), out_dir.string().c_str());
+  return kExitSuccess;
+}
+
+}  // namespace gannet::cases

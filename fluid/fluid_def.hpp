@@ -1,0 +1,37 @@
+#pragma once
+// FluidDef: every parameter of the PFEM fluid, with its default (STYLE.md rule 4). Validated
+// once, where the case file is read (cases/), and asserted again by the solver.
+
+#include <string>
+
+#include "common/vec2.hpp"
+
+namespace gannet::fluid {
+
+/// The wall boundary condition on the fluid velocity.
+enum class WallCondition { no_slip, free_slip };
+
+/// The linear solver behind the monolithic system.
+enum class LinearSolverKind { umfpack };
+
+struct FluidDef {
+  double density = 1000.0;       ///< rho, kg/m^3 (> 0)
+  double viscosity = 1.0e-3;     ///< mu, Pa s (> 0)
+  Vec2 gravity{0.0, 0.0};        ///< body force per unit mass, m/s^2
+  double spacing = 0.0;          ///< h, the particle spacing, m (> 0, required)
+  double alpha = 1.2;            ///< alpha-shape: keep a triangle whose circumradius < alpha h
+  double omega = 0.5;            ///< add a particle in a triangle of area > (1 + omega) h^2/2
+  double gamma = 0.5;            ///< remove one of two fluid particles closer than gamma h
+  double contact_distance = 0.6; ///< fluid-wall triangles kept when the gap < this times h
+  double scaling_velocity = 0.0; ///< U of the PSPG tau = h_e/(2U), m/s (> 0)
+  WallCondition wall_condition = WallCondition::no_slip;
+  double picard_tolerance = 1.0e-6;  ///< relative velocity increment that ends Picard
+  int picard_max_iterations = 10;    ///< Picard iterations before the step is declared failed
+  LinearSolverKind linear_solver = LinearSolverKind::umfpack;
+  Box domain{{-1.0, -1.0}, {1.0, 1.0}};  ///< particles leaving this box are removed, m
+};
+
+/// Returns an empty string when def is physically meaningful, otherwise what is wrong with it.
+std::string check(const FluidDef& def);
+
+}  // namespace gannet::fluid

@@ -1,0 +1,578 @@
+#include "fluid/fluid_solver.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numeric>
+#include <set>
+
+#include "common/error.hpp"
+#include "fluid/linear_solver.hpp"
+#include "fluid/pspg.hpp"
+
+namespace gannet::fluid {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Steps between two Hilbert reorderings of the particle arrays.
+constexpr long kReorderInterval = 10;
+
+/// The unknowns of one node. Velocity dofs live in the node's frame: (x, y), or (t, n) on a
+/// free-slip wall. A dof index of -1 means the value is imposed.
+struct NodeDofs {
+  std::array<int, 2> u{-1, -1};
+  std::array<double, 2> u_imposed{0.0, 0.0};  ///< m/s, in the node's frame
+  bool rotated = false;
+  double tx = 1.0, ty = 0.0;  ///< frame: dof 0 along (tx, ty), dof 1 along (-ty, tx)
+  int p = -1;                 ///< -1: p = 0 imposed
+};
+
+/// The unit tangent of the wall at each wall node: the mean of its segments' directions.
+std::vector<Vec2> wall_tangents(const WallNodes& w) {
+  std::vector<Vec2> t(w.size(), Vec2{0.0, 0.0});
+  for (const auto& s : w.segments) {
+    Vec2 d{w.x[s[1]] - w.x[s[0]], w.y[s[1]] - w.y[s[0]]};
+    const double len = norm(d);
+    if (len <= 0.0) continue;
+    d = (1.0 / len) * d;
+    t[s[0]] = t[s[0]] + d;
+    t[s[1]] = t[s[1]] + d;
+  }
+  for (auto& v : t) {
+    const double len = norm(v);
+    v = len > 0.0 ? (1.0 / len) * v : Vec2{1.0, 0.0};
+  }
+  return t;
+}
+
+/// Particle quality control (DESIGN.md step 6), on the mesh at t^n. Of two particles closer than
+/// gamma h one is removed (an interior one rather than a free-surface one; two free-surface
+/// particles merge at their midpoint, so the surface stays put). A particle is added at the
+/// centroid of each element larger than (1 + omega) h^2 / 2, and at the midpoint of each free
+/// boundary edge longer than (1 + omega) h, before stretching makes the alpha test drop it.
+/// Returns {added, removed}.
+std::pair<int, int> improve_particles(Particles& P, const Mesh& mesh, const WallNodes& w,
+                                      const FluidDef& def) {
+  const std::size_t np = P.size();
+  std::vector<char> keep(np, 1);
+  const double min_distance = def.gamma * def.spacing;
+  int removed = 0;
+  for (const auto& t : mesh.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const int a = t[e], b = t[(e + 1) % 3];
+      if (mesh.is_wall(a) || mesh.is_wall(b) || !keep[a] || !keep[b]) continue;
+      if (std::hypot(P.x[a] - P.x[b], P.y[a] - P.y[b]) >= min_distance) continue;
+      int victim = std::max(a, b);
+      if (mesh.free_surface[a] != mesh.free_surface[b]) {
+        victim = mesh.free_surface[a] ? b : a;
+      } else if (mesh.free_surface[a]) {
+        const int kept = a + b - victim;
+        P.x[kept] = 0.5 * (P.x[a] + P.x[b]), P.y[kept] = 0.5 * (P.y[a] + P.y[b]);
+        P.vx[kept] = 0.5 * (P.vx[a] + P.vx[b]), P.vy[kept] = 0.5 * (P.vy[a] + P.vy[b]);
+      }
+      keep[victim] = 0;
+      ++removed;
+    }
+
+  // A new particle takes the mean velocity and pressure of the particles around it. Wall nodes
+  // give its position but not its velocity: the boundary layer is far thinner than h, so the
+  // wall's velocity would only brake the fluid that slides along it.
+  Particles added;
+  auto add_mean = [&](const int* nodes, int count) {
+    double x = 0, y = 0, vx = 0, vy = 0, p = 0;
+    int particles = 0;
+    for (int k = 0; k < count; ++k) {
+      const int n = nodes[k];
+      if (mesh.is_wall(n)) {
+        x += w.x[n - np], y += w.y[n - np];
+        continue;
+      }
+      if (!keep[n]) return;
+      x += P.x[n], y += P.y[n], vx += P.vx[n], vy += P.vy[n], p += P.p[n];
+      ++particles;
+    }
+    added.push_back(x / count, y / count, vx / particles, vy / particles, p / particles);
+  };
+  auto position = [&](int n) { return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]}; };
+  const double h = def.spacing;
+  const double max_area = (1.0 + def.omega) * 0.5 * h * h, max_edge = (1.0 + def.omega) * h;
+  for (const auto& t : mesh.triangles) {
+    const Vec2 a = position(t[0]), b = position(t[1]), c = position(t[2]);
+    if (signed_area(a.x, a.y, b.x, b.y, c.x, c.y) > max_area) add_mean(t.data(), 3);
+  }
+  for (const auto& e : mesh.free_edges)
+    if (norm(position(e[1]) - position(e[0])) > max_edge) add_mean(e.data(), 2);
+  if (removed > 0) P.compact(keep);
+  for (std::size_t i = 0; i < added.size(); ++i)
+    P.push_back(added.x[i], added.y[i], added.vx[i], added.vy[i], added.p[i]);
+  return {static_cast<int>(added.size()), removed};
+}
+
+/// Removes the particles outside the domain box; returns how many.
+int remove_outside(Particles& P, const Box& box) {
+  std::vector<char> keep(P.size());
+  int removed = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    keep[i] = box.contains({P.x[i], P.y[i]});
+    removed += !keep[i];
+  }
+  if (removed > 0) P.compact(keep);
+  return removed;
+}
+
+/// Area of the mesh's triangles with particles at (px, py) and walls at (wx, wy), m^2.
+double mesh_area(const Mesh& mesh, const std::vector<double>& px, const std::vector<double>& py,
+                 const std::vector<double>& wx, const std::vector<double>& wy) {
+  const std::size_t np = px.size();
+  auto X = [&](int n) { return mesh.is_wall(n) ? Vec2{wx[n - np], wy[n - np]} : Vec2{px[n], py[n]}; };
+  double total = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const Vec2 a = X(t[0]), b = X(t[1]), c = X(t[2]);
+    total += signed_area(a.x, a.y, b.x, b.y, c.x, c.y);
+  }
+  return total;
+}
+
+/// Keeps each particle of a fluid-wall triangle at least `clearance` on the fluid side (the left)
+/// of the wall segments next to that triangle's wall nodes, and removes its velocity into the
+/// wall. Returns how many particles it moved.
+int enforce_wall_clearance(Particles& P, const Mesh& mesh, const WallNodes& w, double clearance) {
+  const std::size_t np = P.size();
+  const WallAdjacency adjacency(w.size(), w.segments);
+  std::vector<char> moved(np, 0);
+  for (const auto& t : mesh.triangles)
+    for (int wn : t) {
+      if (!mesh.is_wall(wn)) continue;
+      const int j = wn - static_cast<int>(np);
+      for (int k = adjacency.start[j]; k < adjacency.start[j + 1]; ++k) {
+        const auto [a, b] = w.segments[adjacency.segment[k]];
+        const Vec2 A{w.x[a], w.y[a]}, B{w.x[b], w.y[b]};
+        const Vec2 ab = B - A;
+        const double len = norm(ab);
+        if (len <= 0.0) continue;
+        const Vec2 n{-ab.y / len, ab.x / len};  // towards the fluid
+        for (int i : t) {
+          if (mesh.is_wall(i)) continue;
+          const Vec2 p{P.x[i], P.y[i]};
+          const double along = dot(p - A, ab) / (len * len);
+          const double s = dot(p - A, n);
+          if (along < 0.0 || along > 1.0 || s >= clearance || s < -clearance - len) continue;
+          P.x[i] += (clearance - s) * n.x, P.y[i] += (clearance - s) * n.y;
+          const Vec2 vw = (1.0 - along) * Vec2{w.vx[a], w.vy[a]} + along * Vec2{w.vx[b], w.vy[b]};
+          const double vn = dot(Vec2{P.vx[i], P.vy[i]} - vw, n);
+          if (vn < 0.0) P.vx[i] -= vn * n.x, P.vy[i] -= vn * n.y;
+          moved[i] = 1;
+        }
+      }
+    }
+  int count = 0;
+  for (char m : moved) count += m;
+  return count;
+}
+
+std::string where(double x, double y) { return fmt::format("({:.6g}, {:.6g}) m", x, y); }
+
+}  // namespace
+
+FluidSolver::FluidSolver(const FluidDef& def, Particles particles)
+    : def_(def), solver_(make_linear_solver(def.linear_solver)) {
+  GANNET_ASSERT(check(def).empty());
+  state_.particles = std::move(particles);
+  state_.particles.flags.resize(state_.particles.size(), 0);
+  state_.mesh.particle_count = state_.particles.size();
+}
+
+void FluidSolver::initialize(const WallNodes& walls) {
+  state_.walls = walls;
+  state_.has_walls = true;
+  Particles& P = state_.particles;
+  state_.mesh = build_mesh(P.x, P.y, walls.x, walls.y, walls.segments,
+                           {def_.spacing, def_.alpha, def_.contact_distance, def_.alpha});
+  const Mesh& mesh = state_.mesh;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.flags[i] = (mesh.free_surface[i] ? kFreeSurface : 0) | (mesh.in_element[i] ? kInElement : 0);
+  state_.loads.fx.assign(walls.size(), 0.0), state_.loads.fy.assign(walls.size(), 0.0);
+  state_.loads.p.assign(walls.size(), 0.0), state_.loads.wet.assign(walls.size(), 0);
+}
+
+FluidSolver::~FluidSolver() = default;
+FluidSolver::FluidSolver(FluidSolver&&) noexcept = default;
+FluidSolver& FluidSolver::operator=(FluidSolver&&) noexcept = default;
+
+StepStats FluidSolver::step(double dt, const WallNodes& walls) {
+  if (!state_.has_walls) initialize(walls);
+  StepStats stats;
+  State next = state_;
+  if (next.walls.size() != walls.size())
+    throw std::logic_error("FluidSolver::step: the number of wall nodes changed");
+  const WallNodes& old_walls = next.walls;  // t^n
+  Particles& P = next.particles;
+
+  // Remesh at t^n, with particle quality control (DESIGN.md steps 2 and 6).
+  auto clock = Clock::now();
+  stats.removed += remove_outside(P, def_.domain);
+  if (next.steps % kReorderInterval == 0) P.permute(hilbert_order(P.x, P.y));
+  const MeshParams mesh_params{def_.spacing, def_.alpha, def_.contact_distance, def_.alpha};
+  const std::vector<char>& wet = next.loads.wet;
+  Mesh mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, wet);
+  const double debug_alpha_area = mesh_area(mesh, P.x, P.y, old_walls.x, old_walls.y);
+  if (std::getenv("GANNET_DEBUG_TRI") && next.mesh.node_count() == mesh.node_count() && next.steps % kReorderInterval != 0) {
+    auto key = [](std::array<int, 3> t) { std::sort(t.begin(), t.end()); return t; };
+    std::set<std::array<int, 3>> before, after;
+    for (const auto& t : next.mesh.triangles) before.insert(key(t));
+    for (const auto& t : mesh.triangles) after.insert(key(t));
+    auto X = [&](int n) { return mesh.is_wall(n) ? Vec2{old_walls.x[n - P.size()], old_walls.y[n - P.size()]} : Vec2{P.x[n], P.y[n]}; };
+    auto report = [&](const std::set<std::array<int, 3>>& a, const std::set<std::array<int, 3>>& b, const char* what) {
+      for (const auto& t : a) if (!b.count(t)) {
+        Vec2 A = X(t[0]), B = X(t[1]), C = X(t[2]);
+        double ar = std::abs(signed_area(A.x, A.y, B.x, B.y, C.x, C.y));
+        int w = mesh.is_wall(t[0]) + mesh.is_wall(t[1]) + mesh.is_wall(t[2]);
+        std::fprintf(stderr, "TRI %s %ld %.3f %.3f %d %.5f\n", what, next.steps, (A.x + B.x + C.x) / 3 * 1e3, (A.y + B.y + C.y) / 3 * 1e3, w, ar * 1e6);
+      }
+    };
+    report(after, before, "new");
+    report(before, after, "gone");
+  }
+  const auto [added, removed] = improve_particles(P, mesh, old_walls, def_);
+  stats.added += added, stats.removed += removed;
+  if (added > 0 || removed > 0)
+    mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, wet);
+  stats.area_remeshed = mesh_area(mesh, P.x, P.y, old_walls.x, old_walls.y);
+  if (std::getenv("GANNET_DEBUG_AREA"))
+    std::fprintf(stderr, "AREA alpha %.4e quality %.4e\n", (debug_alpha_area - state_.area_end) * 1e6,
+                 (stats.area_remeshed - debug_alpha_area) * 1e6);
+  stats.seconds_remesh = seconds_since(clock);
+
+  // Unknowns: wall nodes take the wall velocity, free-surface particles p = 0.
+  clock = Clock::now();
+  const std::size_t np = P.size(), nw = walls.size(), nn = np + nw;
+  std::vector<NodeDofs> dofs(nn);
+  const bool slip = def_.wall_condition == WallCondition::free_slip;
+  const std::vector<Vec2> tangents = slip ? wall_tangents(walls) : std::vector<Vec2>{};
+  int ndof = 0;
+  for (std::size_t n = 0; n < nn; ++n) {
+    if (!mesh.in_element[n]) continue;
+    NodeDofs& d = dofs[n];
+    if (n < np) {
+      d.u = {ndof, ndof + 1};
+      ndof += 2;
+      if (!mesh.free_surface[n]) d.p = ndof++;
+      continue;
+    }
+    const std::size_t j = n - np;
+    if (slip) {
+      d.rotated = true, d.tx = tangents[j].x, d.ty = tangents[j].y;
+      d.u = {ndof++, -1};
+      d.u_imposed = {0.0, -d.ty * walls.vx[j] + d.tx * walls.vy[j]};
+    } else {
+      d.u_imposed = {walls.vx[j], walls.vy[j]};
+    }
+    d.p = ndof++;
+  }
+  // A connected part of the domain with no p = 0 node has its pressure pinned at one node.
+  {
+    std::vector<int> parent(nn);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int a) {
+      while (parent[a] != a) a = parent[a] = parent[parent[a]];
+      return a;
+    };
+    for (const auto& t : mesh.triangles) parent[find(t[1])] = find(t[0]), parent[find(t[2])] = find(t[0]);
+    std::vector<char> anchored(nn, 0);
+    for (std::size_t n = 0; n < nn; ++n)
+      if (mesh.in_element[n] && dofs[n].p < 0) anchored[find(static_cast<int>(n))] = 1;
+    std::vector<int> renumber(ndof, 0);
+    int pinned = 0;
+    for (std::size_t n = 0; n < nn; ++n) {
+      const int root = find(static_cast<int>(n));
+      if (!mesh.in_element[n] || anchored[root]) continue;
+      anchored[root] = 1;
+      renumber[dofs[n].p] = -1;
+      dofs[n].p = -1;
+      ++pinned;
+    }
+    if (pinned > 0) {  // close the gaps in the numbering
+      int next_dof = 0;
+      for (int k = 0; k < ndof; ++k) renumber[k] = renumber[k] < 0 ? -1 : next_dof++;
+      for (auto& d : dofs) {
+        for (int& u : d.u)
+          if (u >= 0) u = renumber[u];
+        if (d.p >= 0) d.p = renumber[d.p];
+      }
+      ndof = next_dof;
+    }
+  }
+  stats.dofs = static_cast<std::size_t>(ndof);
+
+  // The sparsity pattern, and where each element entry goes in it.
+  const std::size_t ne = mesh.triangles.size();
+  auto local_dofs = [&](const std::array<int, 3>& t) {
+    std::array<int, 9> g;
+    for (int k = 0; k < 3; ++k) {
+      const NodeDofs& d = dofs[t[k]];
+      g[3 * k] = d.u[0], g[3 * k + 1] = d.u[1], g[3 * k + 2] = d.p;
+    }
+    return g;
+  };
+  SparseMatrix A(ndof, ndof);
+  {
+    std::vector<Eigen::Triplet<double, int>> entries;
+    entries.reserve(81 * ne);
+    for (const auto& t : mesh.triangles) {
+      const auto g = local_dofs(t);
+      for (int r : g)
+        if (r >= 0)
+          for (int c : g)
+            if (c >= 0) entries.emplace_back(r, c, 0.0);
+    }
+    A.setFromTriplets(entries.begin(), entries.end());
+    A.makeCompressed();
+  }
+  std::vector<int> slot(81 * ne, -1);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto g = local_dofs(mesh.triangles[e]);
+    for (int c = 0; c < 9; ++c) {
+      if (g[c] < 0) continue;
+      const int* begin = A.innerIndexPtr() + A.outerIndexPtr()[g[c]];
+      const int* end = A.innerIndexPtr() + A.outerIndexPtr()[g[c] + 1];
+      for (int r = 0; r < 9; ++r)
+        if (g[r] >= 0)
+          slot[81 * e + 9 * r + c] = static_cast<int>(std::lower_bound(begin, end, g[r]) - A.innerIndexPtr());
+    }
+  }
+  stats.seconds_assemble += seconds_since(clock);
+
+  // Nodal state: velocities of the iterate and of t^n.
+  std::vector<double> ux(nn), uy(nn), un(nn), vn(nn), pr(nn, 0.0);
+  for (std::size_t i = 0; i < np; ++i) ux[i] = un[i] = P.vx[i], uy[i] = vn[i] = P.vy[i];
+  for (std::size_t j = 0; j < nw; ++j) {
+    ux[np + j] = walls.vx[j], uy[np + j] = walls.vy[j];
+    un[np + j] = old_walls.vx[j], vn[np + j] = old_walls.vy[j];
+  }
+  // The operators are evaluated on the midpoint configuration x^n + (dt/2) u^{n+1}. The area of
+  // a linear triangle is quadratic in its vertices, so the midpoint rule is exact for it: a
+  // discretely divergence-free velocity then moves every element from x^n to x^{n+1} at constant
+  // area. On the end configuration x^{n+1}, as in plain implicit Euler, straining flow would
+  // gain area at each step by (dt |grad u|)^2.
+  std::vector<double> nx(nn), ny(nn);
+  auto set_configuration = [&] {
+    for (std::size_t i = 0; i < np; ++i) nx[i] = P.x[i] + 0.5 * dt * ux[i], ny[i] = P.y[i] + 0.5 * dt * uy[i];
+    for (std::size_t j = 0; j < nw; ++j)
+      nx[np + j] = 0.5 * (old_walls.x[j] + walls.x[j]), ny[np + j] = 0.5 * (old_walls.y[j] + walls.y[j]);
+  };
+  const ElementParams element_params{def_.density, def_.viscosity, def_.gravity.x,
+                                     def_.gravity.y, def_.scaling_velocity, dt};
+  auto element = [&](const std::array<int, 3>& t, int iteration) {
+    const std::array<double, 3> ex{nx[t[0]], nx[t[1]], nx[t[2]]}, ey{ny[t[0]], ny[t[1]], ny[t[2]]};
+    if (signed_area(ex[0], ey[0], ex[1], ey[1], ex[2], ey[2]) <= 0.0)
+      throw NumericalError(fmt::format("an element inverted near {} at Picard iteration {}",
+                                       where((ex[0] + ex[1] + ex[2]) / 3, (ey[0] + ey[1] + ey[2]) / 3),
+                                       iteration + 1));
+    return pspg_element(ex, ey, {un[t[0]], un[t[1]], un[t[2]]}, {vn[t[0]], vn[t[1]], vn[t[2]]},
+                        element_params);
+  };
+
+  Eigen::VectorXd rhs(ndof), sol(ndof);
+  std::vector<double> rx(nn, 0.0), ry(nn, 0.0), rx_old(nn, 0.0), ry_old(nn, 0.0);
+  double omega = 1.0;
+  bool converged = false;
+  double increment = 1.0;
+  const double velocity_floor = 1e-6 * def_.scaling_velocity * std::sqrt(static_cast<double>(nn));
+  for (int k = 0; k < def_.picard_max_iterations && !converged; ++k) {
+    clock = Clock::now();
+    set_configuration();
+    std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), 0.0);
+    rhs.setZero();
+    for (std::size_t e = 0; e < ne; ++e) {
+      const auto& t = mesh.triangles[e];
+      ElementSystem es = element(t, k);
+      // Rotate the velocity dofs of free-slip wall nodes into their (t, n) frame.
+      for (int a = 0; a < 3; ++a) {
+        const NodeDofs& d = dofs[t[a]];
+        if (!d.rotated) continue;
+        const int i0 = 3 * a, i1 = i0 + 1;
+        for (int c = 0; c < 9; ++c) {  // rows: T^T A
+          const double r0 = es.a[9 * i0 + c], r1 = es.a[9 * i1 + c];
+          es.a[9 * i0 + c] = d.tx * r0 + d.ty * r1;
+          es.a[9 * i1 + c] = -d.ty * r0 + d.tx * r1;
+        }
+        for (int r = 0; r < 9; ++r) {  // columns: A T
+          const double c0 = es.a[9 * r + i0], c1 = es.a[9 * r + i1];
+          es.a[9 * r + i0] = d.tx * c0 + d.ty * c1;
+          es.a[9 * r + i1] = -d.ty * c0 + d.tx * c1;
+        }
+        const double b0 = es.b[i0], b1 = es.b[i1];
+        es.b[i0] = d.tx * b0 + d.ty * b1;
+        es.b[i1] = -d.ty * b0 + d.tx * b1;
+      }
+      const auto g = local_dofs(t);
+      std::array<double, 9> imposed{};
+      for (int a = 0; a < 3; ++a)
+        imposed[3 * a] = dofs[t[a]].u_imposed[0], imposed[3 * a + 1] = dofs[t[a]].u_imposed[1];
+      for (int r = 0; r < 9; ++r) {
+        if (g[r] < 0) continue;
+        double b = es.b[r];
+        for (int c = 0; c < 9; ++c) {
+          if (g[c] >= 0) A.valuePtr()[slot[81 * e + 9 * r + c]] += es.a[9 * r + c];
+          else b -= es.a[9 * r + c] * imposed[c];
+        }
+        rhs[g[r]] += b;
+      }
+    }
+    stats.seconds_assemble += seconds_since(clock);
+
+    clock = Clock::now();
+    if (k == 0 && !solver_->analyze(A))
+      throw NumericalError(fmt::format("the {} analysis of the system failed", solver_->name()));
+    if (!solver_->factorize(A))
+      throw NumericalError(fmt::format("{} could not factorize the system ({} unknowns): singular",
+                                       solver_->name(), ndof));
+    if (!solver_->solve(rhs, sol) || !sol.allFinite()) {
+      for (std::size_t n = 0; n < nn; ++n)
+        for (int dof : {dofs[n].u[0], dofs[n].u[1], dofs[n].p})
+          if (dof >= 0 && !std::isfinite(sol[dof]))
+            throw NumericalError(fmt::format("a non-finite value in the solution near {}",
+                                             where(nx[n], ny[n])));
+      throw NumericalError(fmt::format("{} failed to solve the system", solver_->name()));
+    }
+    stats.seconds_solve += seconds_since(clock);
+
+    // Picard with Aitken's dynamic relaxation: the geometry makes the fixed point converge only
+    // linearly (a factor 0.3 per iteration at an impact); Aitken's factor omega extrapolates it.
+    double change2 = 0.0, size2 = 0.0, worst = -1.0;
+    std::size_t worst_node = 0;
+    for (std::size_t n = 0; n < nn; ++n) {
+      const NodeDofs& d = dofs[n];
+      if (!mesh.in_element[n]) continue;
+      const double s = d.u[0] >= 0 ? sol[d.u[0]] : d.u_imposed[0];
+      const double c = d.u[1] >= 0 ? sol[d.u[1]] : d.u_imposed[1];
+      const double vx = d.rotated ? d.tx * s - d.ty * c : s;
+      const double vy = d.rotated ? d.ty * s + d.tx * c : c;
+      rx[n] = vx - ux[n], ry[n] = vy - uy[n];
+      const double change = std::hypot(rx[n], ry[n]);
+      change2 += change * change;
+      size2 += vx * vx + vy * vy;
+      if (change > worst) worst = change, worst_node = n;
+      pr[n] = d.p >= 0 ? sol[d.p] : 0.0;
+    }
+    if (k > 0) {
+      double num = 0.0, den = 0.0;
+      for (std::size_t n = 0; n < nn; ++n) {
+        const double dx = rx[n] - rx_old[n], dy = ry[n] - ry_old[n];
+        num += rx_old[n] * dx + ry_old[n] * dy;
+        den += dx * dx + dy * dy;
+      }
+      omega = den > 0.0 ? std::clamp(-omega * num / den, 0.1, 1.5) : 1.0;
+    }
+    std::swap(rx, rx_old), std::swap(ry, ry_old);
+    increment = std::sqrt(change2) / std::max(std::sqrt(size2), velocity_floor);
+    stats.picard_iterations = k + 1;
+    stats.picard_increment = increment;
+    converged = increment < def_.picard_tolerance;
+    const double relax = converged ? 1.0 : omega;  // a converged step keeps the solve's own u
+    for (std::size_t n = 0; n < nn; ++n) ux[n] += relax * rx_old[n], uy[n] += relax * ry_old[n];
+    if (std::getenv("GANNET_DEBUG_PICARD")) std::fprintf(stderr, "picard %d inc %.3e\n", k, increment);
+    if (!converged && k + 1 == def_.picard_max_iterations)
+      throw NumericalError(fmt::format(
+          "Picard iterations did not converge in {} (relative velocity increment {:.3g} > {:.3g}; "
+          "largest change {:.3g} m/s near {})",
+          def_.picard_max_iterations, increment, def_.picard_tolerance, worst,
+          where(P.x[std::min(worst_node, np - 1)], P.y[std::min(worst_node, np - 1)])));
+  }
+
+  // Loads: the reaction at each wall node is the residual of its momentum rows (DESIGN step 4).
+  clock = Clock::now();
+  set_configuration();
+  WallLoads& loads = next.loads;
+  loads.fx.assign(nw, 0.0), loads.fy.assign(nw, 0.0), loads.p.assign(nw, 0.0), loads.wet.assign(nw, 0);
+  for (const auto& t : mesh.triangles) {
+    if (!mesh.is_wall(t[0]) && !mesh.is_wall(t[1]) && !mesh.is_wall(t[2])) continue;
+    const ElementSystem es = element(t, def_.picard_max_iterations);
+    std::array<double, 9> state;
+    for (int a = 0; a < 3; ++a) state[3 * a] = ux[t[a]], state[3 * a + 1] = uy[t[a]], state[3 * a + 2] = pr[t[a]];
+    const auto r = momentum_residual(es, state);
+    for (int a = 0; a < 3; ++a)
+      if (mesh.is_wall(t[a])) {
+        const std::size_t j = t[a] - np;
+        loads.fx[j] -= r[2 * a], loads.fy[j] -= r[2 * a + 1];
+      }
+  }
+  for (std::size_t j = 0; j < nw; ++j)
+    if (mesh.in_element[np + j]) loads.wet[j] = 1, loads.p[j] = pr[np + j];
+
+  // Move (DESIGN step 6): x^{n+1} = x^n + dt v^{n+1}; free particles fly under gravity.
+  for (std::size_t i = 0; i < np; ++i) {
+    if (mesh.in_element[i]) {
+      P.vx[i] = ux[i], P.vy[i] = uy[i], P.p[i] = pr[i];
+    } else {
+      P.vx[i] += dt * def_.gravity.x, P.vy[i] += dt * def_.gravity.y, P.p[i] = 0.0;
+    }
+    P.x[i] += dt * P.vx[i], P.y[i] += dt * P.vy[i];
+    std::uint8_t f = 0;
+    if (mesh.free_surface[i]) f |= kFreeSurface;
+    if (mesh.in_element[i]) f |= kInElement;
+    P.flags[i] = f;
+  }
+  for (const auto& t : mesh.triangles)
+    if (mesh.is_wall(t[0]) || mesh.is_wall(t[1]) || mesh.is_wall(t[2]))
+      for (int n : t)
+        if (!mesh.is_wall(n)) P.flags[n] |= kContact;
+  stats.wall_corrections = enforce_wall_clearance(P, mesh, walls, kWallClearance * def_.spacing);
+  stats.area_moved = mesh_area(mesh, P.x, P.y, walls.x, walls.y);
+  next.area_end = stats.area_moved;
+  next.mesh = std::move(mesh);
+  next.walls = walls;
+  ++next.steps;
+  stats.seconds_move = seconds_since(clock);
+  state_ = std::move(next);
+  return stats;
+}
+
+namespace {
+/// Lumped nodal areas of the particles, m^2; a particle outside every element gets h^2.
+std::vector<double> nodal_areas(const Particles& P, const Mesh& mesh, const WallNodes& w, double h) {
+  const std::size_t np = P.size();
+  std::vector<double> a(np, 0.0);
+  auto X = [&](int n) { return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]}; };
+  for (const auto& t : mesh.triangles) {
+    const Vec2 p0 = X(t[0]), p1 = X(t[1]), p2 = X(t[2]);
+    const double third = signed_area(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y) / 3.0;
+    for (int n : t)
+      if (!mesh.is_wall(n)) a[n] += third;
+  }
+  for (std::size_t i = 0; i < np; ++i)
+    if (i >= mesh.in_element.size() || !mesh.in_element[i]) a[i] = h * h;
+  return a;
+}
+}  // namespace
+
+double FluidSolver::area() const {
+  return mesh_area(state_.mesh, state_.particles.x, state_.particles.y, state_.walls.x, state_.walls.y);
+}
+
+double FluidSolver::kinetic_energy() const {
+  const Particles& P = state_.particles;
+  const auto a = nodal_areas(P, state_.mesh, state_.walls, def_.spacing);
+  double e = 0.0;
+  for (std::size_t i = 0; i < P.size(); ++i) e += a[i] * (P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i]);
+  return 0.5 * def_.density * e;
+}
+
+Vec2 FluidSolver::momentum() const {
+  const Particles& P = state_.particles;
+  const auto a = nodal_areas(P, state_.mesh, state_.walls, def_.spacing);
+  Vec2 m{0.0, 0.0};
+  for (std::size_t i = 0; i < P.size(); ++i) m = m + (def_.density * a[i]) * Vec2{P.vx[i], P.vy[i]};
+  return m;
+}
+
+}  // namespace gannet::fluid

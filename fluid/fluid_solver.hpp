@@ -1,0 +1,89 @@
+#pragma once
+// The PFEM fluid: one time step is remesh, solve (Picard on the monolithic PSPG system), loads
+// and move (DESIGN.md steps 2, 3, 4 and 6). It knows the targets only as WallNodes.
+
+#include <memory>
+#include <string>
+
+#include "fluid/fluid_def.hpp"
+#include "fluid/mesh.hpp"
+#include "fluid/particles.hpp"
+#include "fluid/wall.hpp"
+
+namespace gannet::fluid {
+
+class LinearSolver;
+
+/// A particle in contact is kept at least this far (times h) on the fluid side of the wall, as
+/// particle methods keep their first layer half a spacing off the wall. It stops particles
+/// squeezed against the wall, or pushed through it, and keeps the triangles between the wall and
+/// the first layer well shaped, so that the alpha test does not open holes along the wall.
+inline constexpr double kWallClearance = 0.5;
+
+/// What one step did and what it cost.
+struct StepStats {
+  int picard_iterations = 0;      ///< iterations of the accepted solve
+  double picard_increment = 0.0;  ///< last relative velocity increment
+  int added = 0;                  ///< particles added in too-large elements
+  int removed = 0;                ///< particles removed: too close or out of the domain box
+  int wall_corrections = 0;       ///< particles put back to the wall clearance (kWallClearance)
+  std::size_t dofs = 0;           ///< unknowns of the monolithic system
+  double area_remeshed = 0.0;     ///< domain area after remeshing at t^n, m^2
+  double area_moved = 0.0;        ///< domain area of the same mesh at t^{n+1}, m^2
+  double seconds_remesh = 0.0;    ///< wall time of remeshing and particle quality, s
+  double seconds_assemble = 0.0;  ///< wall time of assembly, s
+  double seconds_solve = 0.0;     ///< wall time of factorizations and solves, s
+  double seconds_move = 0.0;      ///< wall time of loads and particle motion, s
+};
+
+class FluidSolver {
+ public:
+  /// @pre check(def) is empty and particles lie inside def.domain.
+  FluidSolver(const FluidDef& def, Particles particles);
+  ~FluidSolver();
+  FluidSolver(FluidSolver&&) noexcept;
+  FluidSolver& operator=(FluidSolver&&) noexcept;
+
+  /// Builds the initial mesh with the walls at t = 0; step() calls it if it was not called.
+  void initialize(const WallNodes& walls);
+
+  /// Advances t^n -> t^n + dt with the walls at t^{n+1}. On failure (Picard not converged, a
+  /// non-finite value, an inverted element) throws NumericalError and leaves the state unchanged.
+  StepStats step(double dt, const WallNodes& walls);
+
+  const FluidDef& def() const { return def_; }
+  /// The particles at the end of the last step.
+  const Particles& particles() const { return state_.particles; }
+  /// The mesh of the last step, over the particles' current positions and the last walls.
+  const Mesh& mesh() const { return state_.mesh; }
+  /// The wall positions that the last step ended with, m.
+  const WallNodes& walls() const { return state_.walls; }
+  /// The fluid's loads on the wall nodes in the last step.
+  const WallLoads& wall_loads() const { return state_.loads; }
+  /// Area of the fluid domain (the kept triangles), m^2 (per metre of depth: m^3/m).
+  double area() const;
+  /// Kinetic energy of the particles, with lumped nodal masses, J/m.
+  double kinetic_energy() const;
+  /// Momentum of the particles, with lumped nodal masses, kg m/s per metre.
+  Vec2 momentum() const;
+
+  /// Everything a step changes, for checkpoints of implicit coupling and for retries.
+  struct State {
+    Particles particles;
+    Mesh mesh;
+    WallNodes walls;  ///< walls as last seen (t^n for the next step)
+    WallLoads loads;
+    bool has_walls = false;
+    long steps = 0;
+    double area_end = 0.0;  ///< debug
+  };
+  const State& save_state() const { return state_; }
+  void restore_state(const State& s) { state_ = s; }
+
+ private:
+  FluidDef def_;
+  State state_;
+  std::unique_ptr<LinearSolver> solver_;
+};
+
+}  // namespace gannet::fluid

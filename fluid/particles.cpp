@@ -1,0 +1,31 @@
+#include "fluid/particles.hpp"
+
+namespace gannet::fluid {
+
+namespace {
+template <class T>
+void keep_where(std::vector<T>& v, const std::vector<char>& keep) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (keep[i]) v[k++] = v[i];
+  v.resize(k);
+}
+template <class T>
+void reorder(std::vector<T>& v, const std::vector<std::size_t>& order) {
+  std::vector<T> out(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v.swap(out);
+}
+}  // namespace
+
+void Particles::compact(const std::vector<char>& keep) {
+  keep_where(x, keep), keep_where(y, keep), keep_where(vx, keep), keep_where(vy, keep);
+  keep_where(p, keep), keep_where(flags, keep);
+}
+
+void Particles::permute(const std::vector<std::size_t>& order) {
+  reorder(x, order), reorder(y, order), reorder(vx, order), reorder(vy, order);
+  reorder(p, order), reorder(flags, order);
+}
+
+}  // namespace gannet::fluid

@@ -1,0 +1,70 @@
+#include "fluid/pspg.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace gannet::fluid {
+
+ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<double, 3>& y,
+                           const std::array<double, 3>& un, const std::array<double, 3>& vn,
+                           const ElementParams& q) {
+  ElementSystem e;
+  const double twice_area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+  const double A = 0.5 * twice_area;
+  // Shape-function gradients: dN_i/dx = b[i], dN_i/dy = c[i].
+  std::array<double, 3> b, c;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    b[i] = (y[j] - y[k]) / twice_area;
+    c[i] = (x[k] - x[j]) / twice_area;
+  }
+  const double he = 2.0 * std::sqrt(A / std::numbers::pi);
+  const double tau = he / (2.0 * q.scaling_velocity);
+  const double mass = q.density * A / 3.0;  // lumped, per node
+  const double mu = q.viscosity;
+  e.area = A;
+  e.tau = tau;
+
+  auto at = [&e](int row, int col) -> double& { return e.a[9 * row + col]; };
+  for (int i = 0; i < 3; ++i) {
+    const int ui = 3 * i, vi = ui + 1, pi = ui + 2;
+    at(ui, ui) += mass / q.dt;
+    at(vi, vi) += mass / q.dt;
+    e.b[ui] += mass * (un[i] / q.dt + q.gx);
+    e.b[vi] += mass * (vn[i] / q.dt + q.gy);
+    double sum_u = 0.0;  // (tau/dt)(grad N_i, u^n) + tau (grad N_i, g), continuity right side
+    for (int j = 0; j < 3; ++j) {
+      const int uj = 3 * j, vj = uj + 1, pj = uj + 2;
+      // 2 mu (eps(w), eps(u))
+      at(ui, uj) += mu * A * (2.0 * b[i] * b[j] + c[i] * c[j]);
+      at(ui, vj) += mu * A * (c[i] * b[j]);
+      at(vi, uj) += mu * A * (b[i] * c[j]);
+      at(vi, vj) += mu * A * (b[i] * b[j] + 2.0 * c[i] * c[j]);
+      // -(div w, p)
+      at(ui, pj) -= A / 3.0 * b[i];
+      at(vi, pj) -= A / 3.0 * c[i];
+      // (q, div u) + (tau/dt)(grad q, u)
+      at(pi, uj) += A / 3.0 * (b[j] + tau / q.dt * b[i]);
+      at(pi, vj) += A / 3.0 * (c[j] + tau / q.dt * c[i]);
+      // (tau/rho)(grad q, grad p)
+      at(pi, pj) += tau / q.density * A * (b[i] * b[j] + c[i] * c[j]);
+      sum_u += b[i] * un[j] + c[i] * vn[j];
+    }
+    e.b[pi] += tau / q.dt * A / 3.0 * sum_u + tau * A * (b[i] * q.gx + c[i] * q.gy);
+  }
+  return e;
+}
+
+std::array<double, 6> momentum_residual(const ElementSystem& e, const std::array<double, 9>& dofs) {
+  std::array<double, 6> r{};
+  for (int a = 0; a < 3; ++a)
+    for (int d = 0; d < 2; ++d) {
+      const int row = 3 * a + d;
+      double s = -e.b[row];
+      for (int col = 0; col < 9; ++col) s += e.a[9 * row + col] * dofs[col];
+      r[2 * a + d] = s;
+    }
+  return r;
+}
+
+}  // namespace gannet::fluid

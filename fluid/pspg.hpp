@@ -1,0 +1,42 @@
+#pragma once
+// The P1/P1 PSPG element of the monolithic system (10) of Cerquaglia et al. 2017: incompressible
+// Navier-Stokes in the Lagrangian frame (no convective term), implicit Euler, lumped mass.
+//
+// Local dofs are ordered (u1, v1, p1, u2, v2, p2, u3, v3, p3). Rows 3a and 3a+1 are node a's
+// momentum equations, row 3a+2 its continuity equation:
+//   momentum:   rho/dt M (u - u^n) + 2 mu (eps(w), eps(u)) - (div w, p) = (w, rho g)
+//   continuity: (q, div u) + tau/rho (grad q, rho (u - u^n)/dt + grad p - rho g) = 0
+// with tau = h_e / (2 U) and h_e the diameter of the circle of the element's area.
+
+#include <array>
+
+namespace gannet::fluid {
+
+/// Physical and numerical constants that one element needs.
+struct ElementParams {
+  double density = 1000.0;     ///< rho, kg/m^3
+  double viscosity = 1.0e-3;   ///< mu, Pa s
+  double gx = 0.0, gy = 0.0;   ///< gravity, m/s^2
+  double scaling_velocity = 1.0;  ///< U of tau, m/s
+  double dt = 1.0e-5;          ///< time step, s
+};
+
+/// One element's matrix (row-major, 9 x 9) and right-hand side (9).
+struct ElementSystem {
+  std::array<double, 81> a{};
+  std::array<double, 9> b{};
+  double area = 0.0;  ///< m^2
+  double tau = 0.0;   ///< PSPG parameter, s
+};
+
+/// Assembles the element with vertices (x[k], y[k]), m, counter-clockwise, and the velocities
+/// (un[k], vn[k]) of t^n, m/s. @pre the element's area is positive.
+ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<double, 3>& y,
+                           const std::array<double, 3>& un, const std::array<double, 3>& vn,
+                           const ElementParams& params);
+
+/// The momentum rows of the element only (rows 3a, 3a+1 of A [u; p] - b): the residual at each
+/// vertex of the current (u, v, p), N/m. Used for the wall reactions.
+std::array<double, 6> momentum_residual(const ElementSystem& e, const std::array<double, 9>& dofs);
+
+}  // namespace gannet::fluid

@@ -1,0 +1,69 @@
+#include "structure/rigid_plate.hpp"
+
+#include <box2d/b2_distance.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "structure/box2d_units.hpp"
+
+namespace gannet::structure {
+
+struct RigidPlate::Box2D {
+  b2World world{b2Vec2(0.0f, 0.0f)};
+  b2Body* body = nullptr;
+  b2EdgeShape edge;
+};
+
+RigidPlate::RigidPlate(const RigidPlateDef& def) : def_(def), box2d_(std::make_unique<Box2D>()) {
+  const Vec2 along = def.end - def.start;
+  const double length = norm(along);
+  if (!(length > 0.0) || !(def.node_spacing > 0.0))
+    throw std::invalid_argument("RigidPlate: needs start != end and node_spacing > 0");
+  // Nodes at the centre and at spacing length/(2K) ~ node_spacing, so both ends are nodes too.
+  const long half = std::max(1L, std::lround(0.5 * length / def.node_spacing));
+  const long count = 2 * half + 1;
+  for (long k = 0; k < count; ++k) {
+    const double s = static_cast<double>(k) / static_cast<double>(count - 1);
+    wall_.x.push_back(def.start.x + s * along.x);
+    wall_.y.push_back(def.start.y + s * along.y);
+  }
+  wall_.x[half] = 0.5 * (def.start.x + def.end.x), wall_.y[half] = 0.5 * (def.start.y + def.end.y);
+  wall_.vx.assign(wall_.x.size(), 0.0);
+  wall_.vy.assign(wall_.x.size(), 0.0);
+
+  b2BodyDef body_def;
+  body_def.type = b2_staticBody;
+  box2d_->body = box2d_->world.CreateBody(&body_def);
+  box2d_->edge.SetTwoSided(to_box2d(def.start), to_box2d(def.end));
+  box2d_->body->CreateFixture(&box2d_->edge, 0.0f);
+}
+
+RigidPlate::~RigidPlate() = default;
+
+void RigidPlate::set_loads(const std::vector<double>& fx, const std::vector<double>& fy) {
+  if (fx.size() != wall_.x.size() || fy.size() != wall_.x.size())
+    throw std::invalid_argument("RigidPlate::set_loads: one load per wall node");
+  force_ = {0.0, 0.0};
+  for (std::size_t i = 0; i < fx.size(); ++i) force_ = force_ + Vec2{fx[i], fy[i]};
+}
+
+std::vector<Reported> RigidPlate::report() const { return {{"fx", force_.x}, {"fy", force_.y}}; }
+
+double RigidPlate::distance(Vec2 p) const {
+  b2CircleShape point;
+  point.m_radius = 0.0f;
+  b2DistanceInput input;
+  input.proxyA.Set(&box2d_->edge, 0);
+  input.proxyB.Set(&point, 0);
+  input.transformA = box2d_->body->GetTransform();
+  input.transformB.Set(to_box2d(p), 0.0f);
+  input.useRadii = false;
+  b2SimplexCache cache;
+  cache.count = 0;
+  b2DistanceOutput output;
+  b2Distance(&output, &cache, &input);
+  return static_cast<double>(output.distance) / kBox2DUnitsPerMetre;
+}
+
+}  // namespace gannet::structure

@@ -1,0 +1,43 @@
+#pragma once
+// The target interface (DESIGN.md "The target interface"; STYLE.md rule 1): a handful of
+// methods, none with a silent default. The fluid never sees this: coupling/ turns a target's
+// wall into fluid::WallNodes and hands the loads back.
+
+#include <string>
+#include <vector>
+
+namespace gannet::structure {
+
+/// A target's wall as the fluid sees it: nodes in order along its surface.
+struct WallGeometry {
+  std::vector<double> x, y;    ///< node positions at t^{n+1}, m
+  std::vector<double> vx, vy;  ///< node velocities at t^{n+1}, m/s
+  bool closed = false;         ///< the last node joins the first
+};
+
+/// One quantity a target reports for history.csv, e.g. {"fx", N/m}.
+struct Reported {
+  std::string key;  ///< column suffix: history column <target>.<key>
+  double value;     ///< SI value: force N/m, displacement m, angle rad, energy J/m
+};
+
+class Target {
+ public:
+  virtual ~Target() = default;
+  /// The target's unique name, from the case file.
+  virtual const std::string& name() const = 0;
+  /// Its wall nodes, positions and velocities at t^{n+1}; the count never changes.
+  virtual WallGeometry wall() const = 0;
+  /// The fluid's force on each wall node, in wall() order, N/m.
+  virtual void set_loads(const std::vector<double>& fx, const std::vector<double>& fy) = 0;
+  /// Advances the target from t^n to t^n + dt, s, under the last loads.
+  virtual void advance(double dt) = 0;
+  /// Saves the state at t^n, for implicit coupling and retries.
+  virtual void save_state() = 0;
+  /// Restores the last saved state.
+  virtual void restore_state() = 0;
+  /// What it reports (force, displacement, energy), always the same keys in the same order.
+  virtual std::vector<Reported> report() const = 0;
+};
+
+}  // namespace gannet::structure

@@ -1,0 +1,29 @@
+# One GoogleTest executable per tests/test_*.cpp; each links what it tests.
+include(GoogleTest)
+file(GLOB GANNET_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src IN LISTS GANNET_TEST_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  # A module's tests link that module only, so they cannot tunnel through a boundary either.
+  if(name MATCHES "^test_fluid")
+    set(module gannet_fluid)
+  elseif(name MATCHES "^test_structure")
+    set(module gannet_structure)
+  elseif(name MATCHES "^test_coupling")
+    set(module gannet_coupling)
+  elseif(name MATCHES "^test_postproc")
+    set(module gannet_postproc)
+  else()
+    set(module gannet_cases)
+  endif()
+  target_link_libraries(${name} PRIVATE ${module} GTest::gtest_main gannet_warnings)
+  target_compile_definitions(${name} PRIVATE
+    GANNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GANNET_BINARY="$<TARGET_FILE:gannet>")
+  add_dependencies(${name} gannet)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+
+# test_postproc reads the .vtu/.vtp files back with VTK's own readers.
+if(TARGET test_postproc)
+  target_link_libraries(test_postproc PRIVATE VTK::IOXML VTK::IOXMLParser VTK::CommonDataModel)
+endif()

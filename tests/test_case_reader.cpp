@@ -1,0 +1,472 @@
+// Tests of the case reader (cases/case_reader.hpp): every kind of bad input gives an InputError
+// that names the file, the line and the dotted key; the "auto" values follow the formulas of
+// DESIGN.md and the paper; to_toml round-trips exactly.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cases/case_reader.hpp"
+#include "cases/default_case.hpp"
+
+namespace gannet::cases {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A valid case; the bad ones below replace one of its lines, so line numbers are known.
+const char* const kValid = R"(# line 1
+[case]
+name = "t"
+
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+spacing = 1.0e-3
+wall_condition = "no_slip"
+
+[time]
+dt = "auto"
+end = "auto"
+
+[domain]
+box = "auto"
+
+[[body]]
+name = "jet"
+shape = "rectangle"
+center = [0.0, 0.051]
+size = [0.020, 0.100]
+velocity = [0.0, -10.0]
+
+[[target]]
+name = "plate"
+type = "rigid_plate"
+start = [-0.1, 0.0]
+end = [0.1, 0.0]
+
+[[probe]]
+name = "center"
+target = "plate"
+at = [0.0, 0.0]
+)";
+// Lines of kValid used below.
+constexpr int kFluidLine = 5, kDensityLine = 6, kViscosityLine = 7, kSpacingLine = 8, kWallLine = 9,
+              kDtLine = 12, kEndLine = 13, kBoxLine = 16, kBodyLine = 18, kCenterLine = 21,
+              kSizeLine = 22, kProbeTargetLine = 33;
+
+/// kValid with line `n` (1-based) replaced by `text`.
+std::string with_line(int n, const std::string& text) {
+  std::istringstream in(kValid);
+  std::string out, line;
+  for (int i = 1; std::getline(in, line); ++i) out += (i == n ? text : line) + "\n";
+  return out;
+}
+
+::testing::AssertionResult contains(const std::string& message, const std::string& part) {
+  if (message.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "'" << part << "' is not in the message: " << message;
+}
+
+double rel_diff(double a, double b) {
+  return std::abs(a - b) / std::max(std::abs(b), 1e-300);
+}
+
+class CaseReader : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::temp_directory_path() /
+           fmt::format("gannet_test_case_reader_{}_{}", test, std::random_device{}());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& text, const std::string& name = "case.toml") const {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  /// The message of the InputError that reading and resolving `text` throws ("" if none).
+  std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+    path_ = write(text);
+    try {
+      resolve_case(read_case_file(path_, overrides));
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "no InputError for:\n" << text;
+    return "";
+  }
+
+  /// Checks that `message` names the case file at `line` and the dotted `key`.
+  void expect_located(const std::string& message, int line, const std::string& key) const {
+    EXPECT_TRUE(contains(message, fmt::format("{}:{}:", path_.string(), line)));
+    EXPECT_TRUE(contains(message, fmt::format("'{}'", key)));
+  }
+
+  fs::path dir_;
+  fs::path path_;
+};
+
+// ---- Bad input: each gives an InputError naming the file, line and key. ----
+
+TEST_F(CaseReader, SyntaxErrorNamesFileAndLine) {
+  // A TOML syntax error is reported with toml++'s description at its line.
+  const std::string m = error_of(with_line(kViscosityLine, "viscosity = = 1.0"));
+  EXPECT_TRUE(contains(m, fmt::format("{}:{}:", path_.string(), kViscosityLine)));
+  EXPECT_TRUE(contains(m, "TOML syntax error"));
+}
+
+TEST_F(CaseReader, UnknownKeyIsAnError) {
+  // A key that is not in the schema, in a known table.
+  const std::string m = error_of(with_line(4, "colour = \"blue\""));
+  expect_located(m, 4, "case.colour");
+  EXPECT_TRUE(contains(m, "the keys of [case] are: name, description"));
+}
+
+TEST_F(CaseReader, UnknownTableIsAnError) {
+  // A table that is not in the schema.
+  const std::string m = error_of(with_line(14, "[mesh]"));
+  expect_located(m, 14, "mesh");
+  EXPECT_TRUE(contains(m, "unknown table [mesh]"));
+}
+
+TEST_F(CaseReader, StringForNumberIsAnError) {
+  // Wrong type: a string where a number is expected; the message shows the value.
+  const std::string m = error_of(with_line(kDensityLine, "density = \"heavy\""));
+  expect_located(m, kDensityLine, "fluid.density");
+  EXPECT_TRUE(contains(m, "heavy"));
+}
+
+TEST_F(CaseReader, MissingSpacingIsAnError) {
+  // fluid.spacing is required; the error points at the [fluid] table.
+  const std::string m = error_of(with_line(kSpacingLine, ""));
+  expect_located(m, kFluidLine, "fluid.spacing");
+  EXPECT_TRUE(contains(m, "required"));
+}
+
+TEST_F(CaseReader, MissingFluidTableIsAnError) {
+  // Without [fluid] there is no spacing; there is no line to point at.
+  std::string text = kValid;
+  text.replace(text.find("[fluid]"), 7, "");
+  text.replace(text.find("density"), 7, "# density");
+  text.replace(text.find("viscosity"), 9, "# viscosity");
+  text.replace(text.find("spacing"), 7, "# spacing");
+  text.replace(text.find("wall_condition"), 14, "# wall_condition");
+  const std::string m = error_of(text);
+  EXPECT_TRUE(contains(m, fmt::format("{}: 'fluid.spacing'", path_.string())));
+}
+
+TEST_F(CaseReader, NegativeDensityIsAnError) {
+  // The message gives the offending value and the unit, as in the spec's example.
+  const std::string m = error_of(with_line(kDensityLine, "density = -5"));
+  expect_located(m, kDensityLine, "fluid.density");
+  EXPECT_TRUE(contains(m, "must be a positive number in kg/m^3, not -5"));
+}
+
+TEST_F(CaseReader, ZeroViscosityIsAnError) {
+  // Viscosity must be > 0: zero is rejected at its line.
+  const std::string m = error_of(with_line(kViscosityLine, "viscosity = 0.0"));
+  expect_located(m, kViscosityLine, "fluid.viscosity");
+}
+
+TEST_F(CaseReader, NegativeSpacingIsAnError) {
+  // The particle spacing h must be > 0.
+  const std::string m = error_of(with_line(kSpacingLine, "spacing = -1.0e-3"));
+  expect_located(m, kSpacingLine, "fluid.spacing");
+}
+
+TEST_F(CaseReader, ZeroDtIsAnError) {
+  // An explicit time step must be > 0.
+  const std::string m = error_of(with_line(kDtLine, "dt = 0.0"));
+  expect_located(m, kDtLine, "time.dt");
+}
+
+TEST_F(CaseReader, NegativeEndIsAnError) {
+  // An explicit end time must be > 0.
+  const std::string m = error_of(with_line(kEndLine, "end = -1.0"));
+  expect_located(m, kEndLine, "time.end");
+}
+
+TEST_F(CaseReader, BodyCloseToTargetIsAnError) {
+  // The jet's lower edge 0.1 mm above the plate: closer than half a spacing (0.5 mm).
+  const std::string m = error_of(with_line(kCenterLine, "center = [0.0, 0.0501]"));
+  expect_located(m, kBodyLine, "body.jet");
+  EXPECT_TRUE(contains(m, "overlaps target 'plate'"));
+}
+
+TEST_F(CaseReader, BodyCrossingTargetIsAnError) {
+  // The plate passes through the middle of the jet.
+  const std::string m = error_of(with_line(kCenterLine, "center = [0.0, 0.0]"));
+  expect_located(m, kBodyLine, "body.jet");
+  EXPECT_TRUE(contains(m, "overlaps target 'plate'"));
+}
+
+TEST_F(CaseReader, EmptyBodyIsAnError) {
+  // A side of 0.5 mm holds no particle at h = 1 mm.
+  const std::string m = error_of(with_line(kSizeLine, "size = [0.0005, 0.100]"));
+  expect_located(m, kBodyLine, "body.jet");
+  EXPECT_TRUE(contains(m, "empty"));
+}
+
+TEST_F(CaseReader, SetPathNotInSchemaIsAnError) {
+  // A --set path outside the schema, or without "=", is an error naming the option.
+  std::string m = error_of(kValid, {"fluid.colour=1"});
+  EXPECT_TRUE(contains(m, "--set fluid.colour=1: 'fluid.colour'"));
+  EXPECT_TRUE(contains(m, "the keys of [fluid] are: density"));
+  m = error_of(kValid, {"mesh.size=1"});
+  EXPECT_TRUE(contains(m, "--set mesh.size=1: 'mesh.size'"));
+  m = error_of(kValid, {"fluid.spacing"});
+  EXPECT_TRUE(contains(m, "--set fluid.spacing: "));
+  EXPECT_TRUE(contains(m, "PATH=VALUE"));
+}
+
+TEST_F(CaseReader, SetMalformedValueIsAnError) {
+  // A --set value that is not TOML.
+  const std::string m = error_of(kValid, {"fluid.spacing=5e-4x"});
+  EXPECT_TRUE(contains(m, "--set fluid.spacing=5e-4x: 'fluid.spacing'"));
+  EXPECT_TRUE(contains(m, "not valid TOML"));
+}
+
+TEST_F(CaseReader, SetMissingBodyIsAnError) {
+  // An array of tables is addressed by name; a wrong name lists the names there are.
+  const std::string m = error_of(kValid, {"body.bird.velocity=[0,-100]"});
+  EXPECT_TRUE(contains(m, "--set body.bird.velocity=[0,-100]: 'body.bird.velocity'"));
+  EXPECT_TRUE(contains(m, "no body named 'bird'"));
+  EXPECT_TRUE(contains(m, "jet"));
+}
+
+TEST_F(CaseReader, SetBadValueIsLocatedAtTheOption) {
+  // A well-formed override whose value is invalid is reported at --set, not in the file.
+  const std::string m = error_of(kValid, {"fluid.density=-1"});
+  EXPECT_TRUE(contains(m, "--set fluid.density=-1: 'fluid.density'"));
+}
+
+TEST_F(CaseReader, DuplicateBodyNamesAreAnError) {
+  // Two [[body]] named "jet": the second is reported, with the line of the first.
+  const std::string text = std::string(kValid) +
+                           "\n[[body]]\nname = \"jet\"\nshape = \"rectangle\"\n"
+                           "center = [0.0, 0.2]\nsize = [0.01, 0.01]\n";
+  const int second_name_line = 37;
+  const std::string m = error_of(text);
+  expect_located(m, second_name_line, "body.jet.name");
+  EXPECT_TRUE(contains(m, fmt::format("the other at line {}", kBodyLine)));
+}
+
+TEST_F(CaseReader, ProbeOnMissingTargetIsAnError) {
+  // A probe must name an existing target; the message lists the targets.
+  const std::string m = error_of(with_line(kProbeTargetLine, "target = \"wall\""));
+  expect_located(m, kProbeTargetLine, "probe.center.target");
+  EXPECT_TRUE(contains(m, "the targets are: plate"));
+}
+
+TEST_F(CaseReader, UnknownWallConditionIsAnError) {
+  // wall_condition takes one of two words; the message lists them.
+  const std::string m = error_of(with_line(kWallLine, "wall_condition = \"sticky\""));
+  expect_located(m, kWallLine, "fluid.wall_condition");
+  EXPECT_TRUE(contains(m, "\"no_slip\" or \"free_slip\""));
+}
+
+TEST_F(CaseReader, InvertedBoxIsAnError) {
+  // An explicit domain box needs xmin < xmax and ymin < ymax.
+  const std::string m = error_of(with_line(kBoxLine, "box = [[0.1, 0.0], [-0.1, 0.2]]"));
+  expect_located(m, kBoxLine, "domain.box");
+  EXPECT_TRUE(contains(m, "xmin < xmax"));
+}
+
+TEST_F(CaseReader, BodyOutsideBoxIsAnError) {
+  // An explicit box that cuts through the jet (its top is at y = 0.101 m).
+  const std::string m = error_of(with_line(kBoxLine, "box = [[-0.2, -0.1], [0.2, 0.1]]"));
+  expect_located(m, kBodyLine, "body.jet");
+  EXPECT_TRUE(contains(m, "outside the domain box"));
+}
+
+TEST_F(CaseReader, ProbeFarFromTargetIsAnError) {
+  // 5 mm above the plate: farther than 2 spacings.
+  const int at_line = kProbeTargetLine + 1;
+  const std::string m = error_of(with_line(at_line, "at = [0.0, 0.005]"));
+  expect_located(m, kProbeTargetLine - 2, "probe.center.at");
+}
+
+TEST_F(CaseReader, MissingFileIsAnError) {
+  // A case file that does not exist is bad input, named in the message.
+  path_ = dir_ / "no_such_case.toml";
+  try {
+    read_case_file(path_, {});
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), path_.string()));
+  }
+}
+
+TEST_F(CaseReader, StillAutoWithoutMotionIsAnError) {
+  // dt = "auto" needs a moving body.
+  const std::string m = error_of(kValid, {"body.jet.velocity=[0, 0]"});
+  EXPECT_TRUE(contains(m, "'fluid.scaling_velocity'"));
+  const std::string m2 = error_of(kValid, {"body.jet.velocity=[0, 0]", "fluid.scaling_velocity=1"});
+  EXPECT_TRUE(contains(m2, "'time.dt'"));
+}
+
+// ---- Good input ----
+
+TEST_F(CaseReader, DefaultCaseResolves) {
+  // Reference: dt = h/(3 u0) (Cerquaglia et al. 2017, sec. 3) with h = 1 mm, u0 = 10 m/s;
+  // end = (gap + 1.2 H)/u0 with the 1 mm clearance and H = 0.1 m. Tolerance: round-off, 1e-12.
+  const CaseDef def = resolve_case(read_case_string(kDefaultCaseText, "<default>", {}));
+  EXPECT_EQ(def.name, "jet_plate");
+  EXPECT_LT(rel_diff(*def.time.dt, 1.0e-3 / 30.0), 1e-12);
+  EXPECT_LT(rel_diff(*def.time.end, (0.001 + 1.2 * 0.1) / 10.0), 1e-12);
+  EXPECT_EQ(def.fluid.scaling_velocity, 10.0);
+  EXPECT_FALSE(def.scaling_velocity_auto);
+  EXPECT_FALSE(def.domain_auto);
+  // The bounding box [-0.1, 0.1] x [0, 0.101] m, grown by its width 0.2 m on each side.
+  EXPECT_LT(rel_diff(def.fluid.domain.lo.x, -0.3), 1e-12);
+  EXPECT_LT(rel_diff(def.fluid.domain.hi.y, 0.301), 1e-12);
+  ASSERT_EQ(def.targets.size(), 1u);
+  EXPECT_EQ(*def.targets[0].node_spacing, 1.0e-3);
+  ASSERT_EQ(def.probes.size(), 2u);
+  EXPECT_EQ(def.probes[1].type, "line");
+  EXPECT_EQ(def.probes[1].times, std::vector<double>{0.0051});
+  EXPECT_EQ(def.fluid.wall_condition, fluid::WallCondition::no_slip);
+  EXPECT_EQ(def.output.vtk_interval, 5.0e-4);
+}
+
+TEST_F(CaseReader, DefaultCaseFileMatchesCompiledIn) {
+  // cases/jet_plate.toml, read from the source tree, is the compiled-in default case.
+  const CaseDef from_file =
+      read_case_file(fs::path(GANNET_SOURCE_DIR) / "cases" / "jet_plate.toml", {});
+  const CaseDef built_in = read_case_string(kDefaultCaseText, "<default>", {});
+  EXPECT_EQ(to_toml(from_file).substr(to_toml(from_file).find('\n')),
+            to_toml(built_in).substr(to_toml(built_in).find('\n')));
+}
+
+TEST_F(CaseReader, VelocityOverrideChangesDtAndEnd) {
+  // At 100 m/s: dt = h/(3*100), end = (0.001 + 0.12)/100 (same references as above).
+  const CaseDef def =
+      resolve_case(read_case_string(kDefaultCaseText, "<default>", {"body.jet.velocity=[0,-100]"}));
+  EXPECT_LT(rel_diff(*def.time.dt, 1.0e-3 / 300.0), 1e-12);
+  EXPECT_LT(rel_diff(*def.time.end, (0.001 + 1.2 * 0.1) / 100.0), 1e-12);
+  EXPECT_EQ(def.fluid.scaling_velocity, 100.0);
+}
+
+TEST_F(CaseReader, OverridesAddKeysAndApplyInOrder) {
+  // time.end is absent from this file ([time] has no end) and is set by --set; the last wins.
+  const std::string text = with_line(kEndLine, "");
+  const CaseDef def = resolve_case(read_case_file(
+      write(text),
+      {"time.end=0.5", "time.end=0.02", "fluid.spacing=5e-4", "probe.center.at=[0.0, 0.0]"}));
+  EXPECT_EQ(*def.time.end, 0.02);
+  EXPECT_EQ(def.fluid.spacing, 5e-4);
+  // A table absent from the file: [output] takes its values from --set.
+  const CaseDef def2 = read_case_file(write(kValid), {"output.vtk_interval=1e-3"});
+  EXPECT_EQ(def2.output.vtk_interval, 1e-3);
+}
+
+TEST_F(CaseReader, IntegersAreAcceptedForFloats) {
+  // TOML integers where floats are expected, in the file and in --set.
+  std::string text = with_line(kDensityLine, "density = 1000");
+  const CaseDef def = read_case_file(write(text), {"fluid.gravity=[0, -10]", "time.dt=1"});
+  EXPECT_EQ(def.fluid.density, 1000.0);
+  EXPECT_EQ(def.fluid.gravity.y, -10.0);
+  EXPECT_EQ(*def.time.dt, 1.0);
+}
+
+TEST_F(CaseReader, NameDefaultsToFileStem) {
+  // Without [case] name, a file case is named by its stem, a text case "default".
+  const std::string text = with_line(3, "");
+  EXPECT_EQ(read_case_file(write(text, "my_jet.toml"), {}).name, "my_jet");
+  EXPECT_EQ(read_case_string(text, "<text>", {}).name, "default");
+}
+
+void expect_same(const CaseDef& a, const CaseDef& b) {
+  auto same_vec = [](Vec2 u, Vec2 v) { return u.x == v.x && u.y == v.y; };
+  EXPECT_EQ(a.name, b.name);
+  const fluid::FluidDef &f = a.fluid, &g = b.fluid;
+  EXPECT_EQ(f.density, g.density);
+  EXPECT_EQ(f.viscosity, g.viscosity);
+  EXPECT_TRUE(same_vec(f.gravity, g.gravity));
+  EXPECT_EQ(f.spacing, g.spacing);
+  EXPECT_EQ(f.alpha, g.alpha);
+  EXPECT_EQ(f.omega, g.omega);
+  EXPECT_EQ(f.gamma, g.gamma);
+  EXPECT_EQ(f.contact_distance, g.contact_distance);
+  EXPECT_EQ(a.scaling_velocity_auto, b.scaling_velocity_auto);
+  EXPECT_EQ(f.scaling_velocity, g.scaling_velocity);
+  EXPECT_EQ(f.wall_condition, g.wall_condition);
+  EXPECT_EQ(f.picard_tolerance, g.picard_tolerance);
+  EXPECT_EQ(f.picard_max_iterations, g.picard_max_iterations);
+  EXPECT_EQ(f.linear_solver, g.linear_solver);
+  EXPECT_EQ(a.domain_auto, b.domain_auto);
+  if (!a.domain_auto) {
+    EXPECT_TRUE(same_vec(f.domain.lo, g.domain.lo) && same_vec(f.domain.hi, g.domain.hi));
+  }
+  EXPECT_EQ(a.time.dt, b.time.dt);
+  EXPECT_EQ(a.time.end, b.time.end);
+  EXPECT_EQ(a.time.max_retries, b.time.max_retries);
+  EXPECT_EQ(a.coupling.scheme, b.coupling.scheme);
+  EXPECT_EQ(a.output.vtk_interval, b.output.vtk_interval);
+  EXPECT_EQ(a.output.progress, b.output.progress);
+  ASSERT_EQ(a.bodies.size(), b.bodies.size());
+  for (std::size_t i = 0; i < a.bodies.size(); ++i) {
+    EXPECT_EQ(a.bodies[i].name, b.bodies[i].name);
+    EXPECT_EQ(a.bodies[i].shape, b.bodies[i].shape);
+    EXPECT_TRUE(same_vec(a.bodies[i].center, b.bodies[i].center));
+    EXPECT_TRUE(same_vec(a.bodies[i].size, b.bodies[i].size));
+    EXPECT_TRUE(same_vec(a.bodies[i].velocity, b.bodies[i].velocity));
+  }
+  ASSERT_EQ(a.targets.size(), b.targets.size());
+  for (std::size_t i = 0; i < a.targets.size(); ++i) {
+    EXPECT_EQ(a.targets[i].name, b.targets[i].name);
+    EXPECT_EQ(a.targets[i].type, b.targets[i].type);
+    EXPECT_TRUE(same_vec(a.targets[i].start, b.targets[i].start));
+    EXPECT_TRUE(same_vec(a.targets[i].end, b.targets[i].end));
+    EXPECT_EQ(a.targets[i].node_spacing, b.targets[i].node_spacing);
+  }
+  ASSERT_EQ(a.probes.size(), b.probes.size());
+  for (std::size_t i = 0; i < a.probes.size(); ++i) {
+    EXPECT_EQ(a.probes[i].name, b.probes[i].name);
+    EXPECT_EQ(a.probes[i].type, b.probes[i].type);
+    EXPECT_EQ(a.probes[i].target, b.probes[i].target);
+    EXPECT_TRUE(same_vec(a.probes[i].at, b.probes[i].at));
+    EXPECT_EQ(a.probes[i].times, b.probes[i].times);
+  }
+}
+
+TEST_F(CaseReader, ToTomlRoundTripsExactly) {
+  // Exact equality of every double: to_toml writes the shortest form that reads back the same.
+  const std::vector<std::string> awkward = {"case.name=\"a \\\"quoted\\\" name\\twith a tab\"",
+                                            "fluid.viscosity=1.2345678901234567e-3",
+                                            "fluid.gravity=[0.1, -9.80665]",
+                                            "fluid.spacing=0.30000000000000004e-3",
+                                            "fluid.wall_condition=\"free_slip\"",
+                                            "body.jet.center=[1e-20, 0.05100000000000001]",
+                                            "output.progress=false",
+                                            "target.plate.node_spacing=7e-4"};
+  const CaseDef raw = read_case_string(kDefaultCaseText, "<default>", awkward);
+  const CaseDef resolved = resolve_case(raw);
+  for (const CaseDef* def : {&raw, &resolved}) {
+    const std::string text = to_toml(*def);
+    SCOPED_TRACE(text);
+    expect_same(read_case_string(text, "<to_toml>", {}), *def);
+  }
+  EXPECT_EQ(raw.name, "a \"quoted\" name\twith a tab");
+}
+
+TEST_F(CaseReader, ResolveIsIdempotent) {
+  // Resolving a resolved case changes nothing.
+  const CaseDef once = resolve_case(read_case_string(kDefaultCaseText, "<default>", {}));
+  expect_same(resolve_case(once), once);
+}
+
+}  // namespace
+}  // namespace gannet::cases

@@ -1,0 +1,130 @@
+// Tests of the gannet command line (cases/main.cpp): its exit codes (DESIGN.md: 0 success,
+// 2 bad input) and its help. Every run here fails before any simulation starts.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;       // the exit code, -1 if gannet did not exit normally
+  std::string output;  // stdout and stderr together
+};
+
+::testing::AssertionResult contains(const std::string& output, const std::string& part) {
+  if (output.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "'" << part << "' is not in the output: " << output;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::temp_directory_path() /
+           fmt::format("gannet_test_cli_{}_{}", test, std::random_device{}());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// Runs `gannet ARGS` (ARGS quoted for the shell by the caller) in the test's folder.
+  Result gannet(const std::string& args) const {
+    const fs::path log = dir_ / "output.txt";
+    const std::string command = fmt::format("cd '{}' && '{}' {} > '{}' 2>&1", dir_.string(),
+                                            GANNET_BINARY, args, log.string());
+    const int status = std::system(command.c_str());
+    Result r;
+    if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
+    std::ostringstream text;
+    text << std::ifstream(log).rdbuf();
+    r.output = text.str();
+    return r;
+  }
+
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, MissingCaseFileExitsWith2AndNamesIt) {
+  // A case file that does not exist: exit 2, and the message names it.
+  const Result r = gannet("run no_such_case.toml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "gannet: error: no_such_case.toml"));
+}
+
+TEST_F(Cli, BadCaseExitsWith2AndNamesFileLineKey) {
+  // A negative density at line 3: exit 2, with file, line and key.
+  const fs::path bad = write("bad.toml",
+                             "[fluid]\nspacing = 1.0e-3\ndensity = -5.0\n\n[[body]]\nname = \"b\"\n"
+                             "shape = \"rectangle\"\ncenter = [0, 0]\nsize = [0.01, 0.01]\n");
+  const Result r = gannet("run bad.toml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "bad.toml:3: 'fluid.density'"));
+}
+
+TEST_F(Cli, BadSetExitsWith2) {
+  // A --set naming a body that does not exist: exit 2.
+  const Result r = gannet("run --set 'body.bird.velocity=[0,-100]'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "no body named 'bird'"));
+}
+
+TEST_F(Cli, UnwritableOutExitsWith2) {
+  // A folder under a regular file cannot be created. The default case is valid, so this fails
+  // at the output check, before anything runs.
+  write("somefile", "not a folder\n");
+  const Result r = gannet(fmt::format("run --out '{}'", (dir_ / "somefile" / "out").string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "somefile/out"));
+  EXPECT_TRUE(contains(r.output, "--out"));
+}
+
+TEST_F(Cli, UnknownOptionExitsWith2) {
+  // A command-line parse error is bad input too: exit 2.
+  const Result r = gannet("run --no-such-option");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "gannet: error:"));
+}
+
+TEST_F(Cli, NoSubcommandExitsWith2) {
+  // `gannet` alone asks for a subcommand: exit 2.
+  EXPECT_EQ(gannet("").code, 2);
+}
+
+TEST_F(Cli, HelpExitsWith0) {
+  // `gannet --help` lists the subcommands and exits 0.
+  const Result r = gannet("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(contains(r.output, "run"));
+}
+
+TEST_F(Cli, VersionExitsWith0) {
+  // `gannet --version` prints the version and exits 0.
+  const Result r = gannet("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(contains(r.output, "gannet "));
+}
+
+TEST_F(Cli, RunHelpDocumentsOptionsAndExitCodes) {
+  // `gannet run --help` documents every option, the exit codes and a --set example.
+  const Result r = gannet("run --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* part :
+       {"--set", "--out", "CASE.toml", "Exit codes", "body.jet.velocity=[0,-100]"})
+    EXPECT_TRUE(contains(r.output, part));
+}
+
+}  // namespace

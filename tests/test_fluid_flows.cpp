@@ -1,0 +1,131 @@
+// Whole-solver checks against analytic solutions: hydrostatics, free translation, and a body
+// that feels no wall before it arrives.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "fluid/fluid_solver.hpp"
+
+using namespace gannet::fluid;
+
+namespace {
+
+constexpr double kRho = 1000.0;  // kg/m^3
+
+/// A polyline of wall nodes through the given corners, nodes at most `h` apart.
+WallNodes polyline(const std::vector<std::array<double, 2>>& corners, double h) {
+  WallNodes w;
+  for (std::size_t c = 0; c + 1 < corners.size(); ++c) {
+    const auto [x0, y0] = corners[c];
+    const auto [x1, y1] = corners[c + 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(x1 - x0, y1 - y0) / h - 1e-9)));
+    for (int k = (c == 0 ? 0 : 1); k <= n; ++k) {
+      w.x.push_back(x0 + (x1 - x0) * k / n), w.y.push_back(y0 + (y1 - y0) * k / n);
+    }
+  }
+  w.vx.assign(w.x.size(), 0.0), w.vy.assign(w.x.size(), 0.0), w.owner.assign(w.x.size(), 0);
+  for (std::size_t i = 0; i + 1 < w.x.size(); ++i) w.segments.push_back({int(i), int(i + 1)});
+  return w;
+}
+
+Particles block(int nx, int ny, double h, double x0, double y0, double vx = 0.0, double vy = 0.0) {
+  Particles P;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) P.push_back(x0 + i * h, y0 + j * h, vx, vy);
+  return P;
+}
+
+FluidDef water(double h, double U) {
+  FluidDef d;
+  d.density = kRho;
+  d.viscosity = 1e-3;
+  d.spacing = h;
+  d.scaling_velocity = U;
+  d.domain = {{-1.0, -1.0}, {1.0, 1.0}};
+  return d;
+}
+
+}  // namespace
+
+// A water column at rest in a tank under gravity: p = rho g (H - y), with H the free surface,
+// along the floor and the side walls within 2%, and speeds under 1e-3 m/s after 200 steps.
+// Particles sit at cell centres, h/2 from the walls; the walls rise to the free surface.
+TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepth) {
+  const double h = 0.01, g = 9.81;  // m, m/s^2
+  const int n = 10;                 // 10 x 10 particles: a 0.1 m square column
+  FluidDef def = water(h, std::sqrt(g * n * h));
+  def.gravity = {0.0, -g};
+  const double top = (n - 0.5) * h;
+  std::vector<std::array<double, 2>> tank{{0.0, top}, {0.0, 0.5 * h}, {0.0, 0.0}, {n * h, 0.0},
+                                          {n * h, 0.5 * h}, {n * h, top}};
+  const WallNodes walls = polyline(tank, h);
+  FluidSolver fluid(def, block(n, n, h, 0.5 * h, 0.5 * h));
+  const double dt = 1e-3;  // s
+  for (int s = 0; s < 200; ++s) ASSERT_NO_THROW(fluid.step(dt, walls)) << "step " << s;
+
+  const WallLoads& loads = fluid.wall_loads();
+  int checked = 0;
+  for (std::size_t j = 0; j < walls.size(); ++j) {
+    if (!loads.wet[j] || walls.y[j] > top - 2 * h) continue;
+    const double exact = kRho * g * (top - walls.y[j]);
+    EXPECT_NEAR(loads.p[j], exact, 0.02 * exact) << "wall node at (" << walls.x[j] << ", " << walls.y[j] << ")";
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+  double vmax = 0.0;
+  const Particles& P = fluid.particles();
+  for (std::size_t i = 0; i < P.size(); ++i) vmax = std::max(vmax, std::hypot(P.vx[i], P.vy[i]));
+  EXPECT_LT(vmax, 1e-3);
+  // The floor carries the column's weight, rho g H W per metre (momentum balance).
+  double fy = 0.0;
+  for (double f : loads.fy) fy += f;
+  EXPECT_NEAR(fy, -kRho * g * fluid.area(), 0.02 * kRho * g * fluid.area());
+}
+
+// A free block translating at 10 m/s in zero gravity: the exact solution is u = u0, p = 0.
+// |p| < 1e-6 x (1/2) rho u0^2 everywhere, and the shape is kept: every particle moves by u0 t.
+TEST(FluidFlows, TranslatingBlockHasNoPressureAndKeepsItsShape) {
+  const double h = 0.001, u0 = 10.0;
+  FluidSolver fluid(water(h, u0), block(12, 8, h, 0.0, 0.0, u0, 0.0));
+  const Particles start = fluid.particles();
+  const double dt = h / (3 * u0);
+  const int steps = 30;
+  for (int s = 0; s < steps; ++s) fluid.step(dt, WallNodes{});
+  const Particles& P = fluid.particles();
+  ASSERT_EQ(P.size(), start.size());
+  double pmax = 0.0, drift = 0.0;
+  std::set<std::pair<long, long>> sites;  // lattice sites of the particles, moved back by u0 t
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    pmax = std::max(pmax, std::abs(P.p[i]));
+    const double x = P.x[i] - u0 * dt * steps, y = P.y[i];
+    const long ix = std::lround(x / h), iy = std::lround(y / h);
+    drift = std::max(drift, std::hypot(x - ix * h, y - iy * h));
+    sites.insert({ix, iy});
+  }
+  EXPECT_EQ(sites.size(), start.size());
+  EXPECT_LT(pmax, 1e-6 * 0.5 * kRho * u0 * u0);
+  EXPECT_LT(drift, 1e-9 * h);
+  EXPECT_NEAR(fluid.area(), 11 * 7 * h * h, 1e-9 * h * h);
+}
+
+// A block falling at U towards a plate from 3 h away, with dt = h/(3U): while its gap at the
+// start of a step is above the contact distance (0.6 h) the plate feels exactly nothing and the
+// block no pressure; the step that starts 1/3 h away is the first with a load.
+TEST(FluidFlows, ApproachingBodyFeelsNoWallUntilItArrives) {
+  const double h = 0.001, U = 10.0, dt = h / (3 * U);
+  const WallNodes plate = polyline({{-0.02, 0.0}, {0.02, 0.0}}, h);
+  FluidSolver fluid(water(h, U), block(11, 11, h, -5 * h, 3 * h, 0.0, -U));
+  for (int s = 1; s <= 9; ++s) {
+    fluid.step(dt, plate);
+    double f = 0.0, pmax = 0.0;
+    for (double v : fluid.wall_loads().fy) f += std::abs(v);
+    for (double p : fluid.particles().p) pmax = std::max(pmax, std::abs(p));
+    if (s <= 8) {
+      EXPECT_EQ(f, 0.0) << "step " << s;
+      EXPECT_LT(pmax, 1e-6 * 0.5 * kRho * U * U) << "step " << s;
+    } else {
+      EXPECT_GT(f, 0.0) << "step " << s;
+    }
+  }
+}

@@ -1,0 +1,101 @@
+// The alpha-shape, the free surface, the fragments and the contact test (DESIGN.md step 2).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fluid/mesh.hpp"
+
+using namespace gannet::fluid;
+
+namespace {
+
+struct Points {
+  std::vector<double> x, y;
+  void lattice(int nx, int ny, double h, double x0 = 0.0, double y0 = 0.0) {
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) x.push_back(x0 + i * h), y.push_back(y0 + j * h);
+  }
+};
+
+double mesh_area(const Mesh& m, const Points& p) {
+  double a = 0.0;
+  for (const auto& t : m.triangles)
+    a += signed_area(p.x[t[0]], p.y[t[0]], p.x[t[1]], p.y[t[1]], p.x[t[2]], p.y[t[2]]);
+  return a;
+}
+
+const MeshParams kParams{0.01, 1.2, 0.6};
+
+}  // namespace
+
+// A square lattice of n x n particles at spacing h: every lattice cell gives two triangles
+// (circumradius h/sqrt(2) < 1.2 h), the area is exactly (n-1)^2 h^2, and the free surface is
+// exactly the 4(n-1) perimeter particles.
+TEST(AlphaShape, SquareLatticeKeepsAllTrianglesAndItsPerimeterIsTheFreeSurface) {
+  const int n = 11;
+  const double h = kParams.h;
+  Points p;
+  p.lattice(n, n, h);
+  const Mesh m = build_mesh(p.x, p.y, {}, {}, {}, kParams);
+  EXPECT_EQ(m.triangles.size(), static_cast<std::size_t>(2 * (n - 1) * (n - 1)));
+  EXPECT_NEAR(mesh_area(m, p), (n - 1) * (n - 1) * h * h, 1e-12 * h * h);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const bool perimeter = i == 0 || j == 0 || i == n - 1 || j == n - 1;
+      EXPECT_EQ(static_cast<bool>(m.free_surface[j * n + i]), perimeter) << "particle " << i << "," << j;
+    }
+  EXPECT_EQ(m.fragment_count, 1);
+}
+
+// Two 6 x 6 blocks 2.5 h apart. A triangle bridging a gap g has a circumradius of at least g/2, so
+// a gap above 2 alpha h = 2.4 h can never be bridged: two fragments, and the free surface is both
+// perimeters. Closer (1.5 h apart, above alpha h but bridgeable by triangles of circumradius
+// (g^2 + h^2/4)/(2g) = 0.83 h) they join into one fragment.
+TEST(AlphaShape, BlocksFartherApartThanTwiceAlphaHAreTwoFragments) {
+  const double h = kParams.h;
+  for (const auto& [gap, fragments] : {std::pair{2.5, 2}, std::pair{1.5, 1}}) {
+    Points p;
+    p.lattice(6, 6, h);
+    p.lattice(6, 6, h, 5 * h + gap * h, 0.0);
+    const Mesh m = build_mesh(p.x, p.y, {}, {}, {}, kParams);
+    EXPECT_EQ(m.fragment_count, fragments) << "gap " << gap << " h";
+    if (fragments == 2) {
+      EXPECT_NE(m.fragment[0], m.fragment[36]);
+      EXPECT_NEAR(mesh_area(m, p), 2 * 25 * h * h, 1e-12 * h * h);
+    }
+  }
+}
+
+// Triangles of wall nodes only are dropped; a block one spacing above a wall (gap h > 0.6 h) is
+// not in contact, and half a spacing above it (gap 0.5 h < 0.6 h) it is.
+TEST(ContactTest, FluidWallTrianglesNeedAGapBelowTheContactDistance) {
+  const double h = kParams.h;
+  std::vector<double> wx, wy;
+  std::vector<std::array<int, 2>> segments;
+  for (int i = 0; i <= 10; ++i) wx.push_back(i * h), wy.push_back(0.0);
+  for (int i = 0; i < 10; ++i) segments.push_back({i, i + 1});
+  for (const auto& [gap, contact] : {std::pair{1.0, false}, std::pair{0.5, true}}) {
+    Points p;
+    p.lattice(5, 3, h, 3 * h, gap * h);
+    const Mesh m = build_mesh(p.x, p.y, wx, wy, segments, kParams);
+    bool touches = false;
+    for (const auto& t : m.triangles) {
+      const int walls = m.is_wall(t[0]) + m.is_wall(t[1]) + m.is_wall(t[2]);
+      EXPECT_LT(walls, 3);
+      touches = touches || walls > 0;
+    }
+    EXPECT_EQ(touches, contact) << "gap " << gap << " h";
+    // In contact the wall segments under the block are boundaries but not free surface, so the
+    // middle of the bottom row is interior; the top row is free surface either way.
+    EXPECT_EQ(static_cast<bool>(m.free_surface[2]), !contact);
+    EXPECT_TRUE(m.free_surface[12]);
+  }
+}
+
+TEST(HilbertOrder, IsAPermutation) {
+  Points p;
+  p.lattice(17, 13, 0.1);
+  auto order = hilbert_order(p.x, p.y);
+  std::sort(order.begin(), order.end());
+  for (std::size_t i = 0; i < order.size(); ++i) EXPECT_EQ(order[i], i);
+}
