@@ -445,13 +445,13 @@ class Reader {
     f.gamma = number(s, "gamma", f.gamma, kUnitOpen, "multiples of h", "0.5");
     const Range below_alpha{0.0, f.alpha, true, true};
     f.contact_distance =
-        number(s, "contact_distance", f.contact_distance, kPositive, "multiples of h", "0.6");
+        number(s, "contact_distance", f.contact_distance, kPositive, "multiples of h", "0.4");
     if (!below_alpha.contains(f.contact_distance))
       fail(s.get("contact_distance") ? s.get("contact_distance") : s.get("alpha"),
            s.dotted("contact_distance"),
            fmt::format("must be {} (below alpha = {}), not {}", below_alpha.describe(), f.alpha,
                        f.contact_distance),
-           "Set contact_distance below alpha, e.g. contact_distance = 0.6 with alpha = 1.2");
+           "Set contact_distance below alpha, e.g. contact_distance = 0.4 with alpha = 1.2");
     const std::optional<double> u = number_or_auto(s, "scaling_velocity", kPositive, "m/s", "10.0");
     def.scaling_velocity_auto = !u.has_value();
     f.scaling_velocity = u.value_or(0.0);

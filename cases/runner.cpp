@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "cases/case_reader.hpp"
@@ -238,10 +237,6 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
     while (sim->is_ongoing()) {
       const coupling::StepReport r = sim->advance();
       output.record(r.step, r.dt, r.fluid.picard_iterations);
-      if (std::getenv("GANNET_DEBUG"))
-        std::fprintf(stderr, "DBG %ld t=%.4e it=%d inc=%.2e add=%d rem=%d wall=%d A0=%.8e Ar=%.8e Am=%.8e\n",
-                     r.step, r.time, r.fluid.picard_iterations, r.fluid.picard_increment, r.fluid.added,
-                     r.fluid.removed, r.fluid.wall_corrections, 0.0, r.fluid.area_remeshed, r.fluid.area_moved);
       const bool last = !sim->is_ongoing();
       if (last || (interval > 0.0 && sim->time() >= next_frame - 0.5 * r.dt)) {
         output.write_frame();

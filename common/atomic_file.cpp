@@ -17,7 +17,13 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path) {
 void write_atomically_with(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path&)>& write) {
   const auto tmp = temporary_beside(path);
-  write(tmp);
+  try {
+    write(tmp);
+  } catch (...) {
+    std::error_code ignored;  // the writer's error is the one to report
+    std::filesystem::remove(tmp, ignored);
+    throw;
+  }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {

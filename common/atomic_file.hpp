@@ -12,7 +12,8 @@ namespace gannet {
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
 
 /// Calls `write(tmp)` to produce the file at a temporary path, then renames it onto `path`.
-/// For writers (VTK) that insist on opening the file themselves.
+/// For writers (VTK) that insist on opening the file themselves. When `write` throws or the
+/// rename fails, the temporary file is removed, `path` is left as it was, and the error goes on.
 void write_atomically_with(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& tmp)>& write);
 

@@ -22,7 +22,7 @@ struct FluidDef {
   double alpha = 1.2;            ///< alpha-shape: keep a triangle whose circumradius < alpha h
   double omega = 0.5;            ///< add a particle in a triangle of area > (1 + omega) h^2/2
   double gamma = 0.5;            ///< remove one of two fluid particles closer than gamma h
-  double contact_distance = 0.6; ///< fluid-wall triangles kept when the gap < this times h
+  double contact_distance = 0.4; ///< a new triangle bridges a gap only under this times h (> u0 dt / h)
   double scaling_velocity = 0.0; ///< U of the PSPG tau = h_e/(2U), m/s (> 0)
   WallCondition wall_condition = WallCondition::no_slip;
   double picard_tolerance = 1.0e-6;  ///< relative velocity increment that ends Picard

@@ -5,10 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <numeric>
-#include <set>
 
 #include "common/error.hpp"
 #include "fluid/linear_solver.hpp"
@@ -54,6 +51,38 @@ std::vector<Vec2> wall_tangents(const WallNodes& w) {
   return t;
 }
 
+/// Marks for removal each particle of a fluid-wall triangle that is closer than `clearance` to a
+/// wall segment next to that triangle's wall nodes, or behind it. Returns how many.
+int remove_at_wall(const Particles& P, const Mesh& mesh, const WallNodes& w, double clearance,
+                   std::vector<char>& keep) {
+  const std::size_t np = P.size();
+  const WallAdjacency adjacency(w.size(), w.segments);
+  int count = 0;
+  for (const auto& t : mesh.triangles)
+    for (int wn : t) {
+      if (!mesh.is_wall(wn)) continue;
+      const int j = wn - static_cast<int>(np);
+      for (int k = adjacency.start[j]; k < adjacency.start[j + 1]; ++k) {
+        const auto [a, b] = w.segments[adjacency.segment[k]];
+        const Vec2 A{w.x[a], w.y[a]}, B{w.x[b], w.y[b]};
+        const Vec2 ab = B - A;
+        const double len = norm(ab);
+        if (len <= 0.0) continue;
+        const Vec2 n{-ab.y / len, ab.x / len};  // towards the fluid
+        for (int i : t) {
+          if (mesh.is_wall(i) || !keep[i]) continue;
+          const Vec2 p{P.x[i], P.y[i]};
+          const double along = dot(p - A, ab) / (len * len);
+          const double s = dot(p - A, n);
+          if (along < 0.0 || along > 1.0 || s >= clearance || s < -len) continue;
+          keep[i] = 0;
+          ++count;
+        }
+      }
+    }
+  return count;
+}
+
 /// Particle quality control (DESIGN.md step 6), on the mesh at t^n. Of two particles closer than
 /// gamma h one is removed (an interior one rather than a free-surface one; two free-surface
 /// particles merge at their midpoint, so the surface stays put). A particle is added at the
@@ -61,11 +90,12 @@ std::vector<Vec2> wall_tangents(const WallNodes& w) {
 /// boundary edge longer than (1 + omega) h, before stretching makes the alpha test drop it.
 /// Returns {added, removed}.
 std::pair<int, int> improve_particles(Particles& P, const Mesh& mesh, const WallNodes& w,
-                                      const FluidDef& def) {
+                                      const FluidDef& def, int& at_wall) {
   const std::size_t np = P.size();
   std::vector<char> keep(np, 1);
   const double min_distance = def.gamma * def.spacing;
-  int removed = 0;
+  at_wall = remove_at_wall(P, mesh, w, kWallClearance * def.spacing, keep);
+  int removed = at_wall;
   for (const auto& t : mesh.triangles)
     for (int e = 0; e < 3; ++e) {
       const int a = t[e], b = t[(e + 1) % 3];
@@ -142,43 +172,6 @@ double mesh_area(const Mesh& mesh, const std::vector<double>& px, const std::vec
   return total;
 }
 
-/// Keeps each particle of a fluid-wall triangle at least `clearance` on the fluid side (the left)
-/// of the wall segments next to that triangle's wall nodes, and removes its velocity into the
-/// wall. Returns how many particles it moved.
-int enforce_wall_clearance(Particles& P, const Mesh& mesh, const WallNodes& w, double clearance) {
-  const std::size_t np = P.size();
-  const WallAdjacency adjacency(w.size(), w.segments);
-  std::vector<char> moved(np, 0);
-  for (const auto& t : mesh.triangles)
-    for (int wn : t) {
-      if (!mesh.is_wall(wn)) continue;
-      const int j = wn - static_cast<int>(np);
-      for (int k = adjacency.start[j]; k < adjacency.start[j + 1]; ++k) {
-        const auto [a, b] = w.segments[adjacency.segment[k]];
-        const Vec2 A{w.x[a], w.y[a]}, B{w.x[b], w.y[b]};
-        const Vec2 ab = B - A;
-        const double len = norm(ab);
-        if (len <= 0.0) continue;
-        const Vec2 n{-ab.y / len, ab.x / len};  // towards the fluid
-        for (int i : t) {
-          if (mesh.is_wall(i)) continue;
-          const Vec2 p{P.x[i], P.y[i]};
-          const double along = dot(p - A, ab) / (len * len);
-          const double s = dot(p - A, n);
-          if (along < 0.0 || along > 1.0 || s >= clearance || s < -clearance - len) continue;
-          P.x[i] += (clearance - s) * n.x, P.y[i] += (clearance - s) * n.y;
-          const Vec2 vw = (1.0 - along) * Vec2{w.vx[a], w.vy[a]} + along * Vec2{w.vx[b], w.vy[b]};
-          const double vn = dot(Vec2{P.vx[i], P.vy[i]} - vw, n);
-          if (vn < 0.0) P.vx[i] -= vn * n.x, P.vy[i] -= vn * n.y;
-          moved[i] = 1;
-        }
-      }
-    }
-  int count = 0;
-  for (char m : moved) count += m;
-  return count;
-}
-
 std::string where(double x, double y) { return fmt::format("({:.6g}, {:.6g}) m", x, y); }
 
 }  // namespace
@@ -196,7 +189,7 @@ void FluidSolver::initialize(const WallNodes& walls) {
   state_.has_walls = true;
   Particles& P = state_.particles;
   state_.mesh = build_mesh(P.x, P.y, walls.x, walls.y, walls.segments,
-                           {def_.spacing, def_.alpha, def_.contact_distance, def_.alpha});
+                           {def_.spacing, def_.alpha, def_.contact_distance});
   const Mesh& mesh = state_.mesh;
   for (std::size_t i = 0; i < P.size(); ++i)
     P.flags[i] = (mesh.free_surface[i] ? kFreeSurface : 0) | (mesh.in_element[i] ? kInElement : 0);
@@ -219,37 +212,16 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
 
   // Remesh at t^n, with particle quality control (DESIGN.md steps 2 and 6).
   auto clock = Clock::now();
+  const Domain previous = domain_of(next.mesh, P.x, P.y, old_walls.x, old_walls.y);
   stats.removed += remove_outside(P, def_.domain);
   if (next.steps % kReorderInterval == 0) P.permute(hilbert_order(P.x, P.y));
-  const MeshParams mesh_params{def_.spacing, def_.alpha, def_.contact_distance, def_.alpha};
-  const std::vector<char>& wet = next.loads.wet;
-  Mesh mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, wet);
-  const double debug_alpha_area = mesh_area(mesh, P.x, P.y, old_walls.x, old_walls.y);
-  if (std::getenv("GANNET_DEBUG_TRI") && next.mesh.node_count() == mesh.node_count() && next.steps % kReorderInterval != 0) {
-    auto key = [](std::array<int, 3> t) { std::sort(t.begin(), t.end()); return t; };
-    std::set<std::array<int, 3>> before, after;
-    for (const auto& t : next.mesh.triangles) before.insert(key(t));
-    for (const auto& t : mesh.triangles) after.insert(key(t));
-    auto X = [&](int n) { return mesh.is_wall(n) ? Vec2{old_walls.x[n - P.size()], old_walls.y[n - P.size()]} : Vec2{P.x[n], P.y[n]}; };
-    auto report = [&](const std::set<std::array<int, 3>>& a, const std::set<std::array<int, 3>>& b, const char* what) {
-      for (const auto& t : a) if (!b.count(t)) {
-        Vec2 A = X(t[0]), B = X(t[1]), C = X(t[2]);
-        double ar = std::abs(signed_area(A.x, A.y, B.x, B.y, C.x, C.y));
-        int w = mesh.is_wall(t[0]) + mesh.is_wall(t[1]) + mesh.is_wall(t[2]);
-        std::fprintf(stderr, "TRI %s %ld %.3f %.3f %d %.5f\n", what, next.steps, (A.x + B.x + C.x) / 3 * 1e3, (A.y + B.y + C.y) / 3 * 1e3, w, ar * 1e6);
-      }
-    };
-    report(after, before, "new");
-    report(before, after, "gone");
-  }
-  const auto [added, removed] = improve_particles(P, mesh, old_walls, def_);
+  const MeshParams mesh_params{def_.spacing, def_.alpha, def_.contact_distance};
+  Mesh mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, &previous);
+  const auto [added, removed] = improve_particles(P, mesh, old_walls, def_, stats.wall_corrections);
   stats.added += added, stats.removed += removed;
   if (added > 0 || removed > 0)
-    mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, wet);
+    mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, &previous);
   stats.area_remeshed = mesh_area(mesh, P.x, P.y, old_walls.x, old_walls.y);
-  if (std::getenv("GANNET_DEBUG_AREA"))
-    std::fprintf(stderr, "AREA alpha %.4e quality %.4e\n", (debug_alpha_area - state_.area_end) * 1e6,
-                 (stats.area_remeshed - debug_alpha_area) * 1e6);
   stats.seconds_remesh = seconds_since(clock);
 
   // Unknowns: wall nodes take the wall velocity, free-surface particles p = 0.
@@ -387,8 +359,22 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   bool converged = false;
   double increment = 1.0;
   const double velocity_floor = 1e-6 * def_.scaling_velocity * std::sqrt(static_cast<double>(nn));
+  // True when no element of the midpoint configuration is inverted.
+  auto configuration_valid = [&] {
+    set_configuration();
+    for (const auto& t : mesh.triangles)
+      if (signed_area(nx[t[0]], ny[t[0]], nx[t[1]], ny[t[1]], nx[t[2]], ny[t[2]]) <= 0.0) return false;
+    return true;
+  };
+  double last_relax = 0.0;
   for (int k = 0; k < def_.picard_max_iterations && !converged; ++k) {
     clock = Clock::now();
+    // An iterate that inverts an element (an impact can overshoot) is pulled back towards the
+    // previous one, halving the last update, before the step is declared failed.
+    for (int back = 0; k > 0 && back < 4 && !configuration_valid(); ++back) {
+      last_relax *= 0.5;
+      for (std::size_t n = 0; n < nn; ++n) ux[n] -= last_relax * rx_old[n], uy[n] -= last_relax * ry_old[n];
+    }
     set_configuration();
     std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), 0.0);
     rhs.setZero();
@@ -471,7 +457,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
         num += rx_old[n] * dx + ry_old[n] * dy;
         den += dx * dx + dy * dy;
       }
-      omega = den > 0.0 ? std::clamp(-omega * num / den, 0.1, 1.5) : 1.0;
+      omega = den > 0.0 ? std::clamp(-omega * num / den, 0.1, 1.0) : 1.0;
     }
     std::swap(rx, rx_old), std::swap(ry, ry_old);
     increment = std::sqrt(change2) / std::max(std::sqrt(size2), velocity_floor);
@@ -480,7 +466,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     converged = increment < def_.picard_tolerance;
     const double relax = converged ? 1.0 : omega;  // a converged step keeps the solve's own u
     for (std::size_t n = 0; n < nn; ++n) ux[n] += relax * rx_old[n], uy[n] += relax * ry_old[n];
-    if (std::getenv("GANNET_DEBUG_PICARD")) std::fprintf(stderr, "picard %d inc %.3e\n", k, increment);
+    last_relax = relax;
     if (!converged && k + 1 == def_.picard_max_iterations)
       throw NumericalError(fmt::format(
           "Picard iterations did not converge in {} (relative velocity increment {:.3g} > {:.3g}; "
@@ -526,9 +512,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     if (mesh.is_wall(t[0]) || mesh.is_wall(t[1]) || mesh.is_wall(t[2]))
       for (int n : t)
         if (!mesh.is_wall(n)) P.flags[n] |= kContact;
-  stats.wall_corrections = enforce_wall_clearance(P, mesh, walls, kWallClearance * def_.spacing);
   stats.area_moved = mesh_area(mesh, P.x, P.y, walls.x, walls.y);
-  next.area_end = stats.area_moved;
   next.mesh = std::move(mesh);
   next.walls = walls;
   ++next.steps;

@@ -14,11 +14,9 @@ namespace gannet::fluid {
 
 class LinearSolver;
 
-/// A particle in contact is kept at least this far (times h) on the fluid side of the wall, as
-/// particle methods keep their first layer half a spacing off the wall. It stops particles
-/// squeezed against the wall, or pushed through it, and keeps the triangles between the wall and
-/// the first layer well shaped, so that the alpha test does not open holes along the wall.
-inline constexpr double kWallClearance = 0.5;
+/// A particle in contact that comes closer to the wall than this (times h), or crosses it, is
+/// removed: its triangles are slivers, and the wall layer around it covers the same fluid.
+inline constexpr double kWallClearance = 0.1;
 
 /// What one step did and what it cost.
 struct StepStats {
@@ -26,7 +24,7 @@ struct StepStats {
   double picard_increment = 0.0;  ///< last relative velocity increment
   int added = 0;                  ///< particles added in too-large elements
   int removed = 0;                ///< particles removed: too close or out of the domain box
-  int wall_corrections = 0;       ///< particles put back to the wall clearance (kWallClearance)
+  int wall_corrections = 0;       ///< particles removed at the wall (kWallClearance), of `removed`
   std::size_t dofs = 0;           ///< unknowns of the monolithic system
   double area_remeshed = 0.0;     ///< domain area after remeshing at t^n, m^2
   double area_moved = 0.0;        ///< domain area of the same mesh at t^{n+1}, m^2
@@ -75,7 +73,6 @@ class FluidSolver {
     WallLoads loads;
     bool has_walls = false;
     long steps = 0;
-    double area_end = 0.0;  ///< debug
   };
   const State& save_state() const { return state_; }
   void restore_state(const State& s) { state_ = s; }

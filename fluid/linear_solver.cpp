@@ -1,6 +1,7 @@
 #include "fluid/linear_solver.hpp"
 
 #include <dlfcn.h>
+#include <malloc.h>
 
 #include <Eigen/UmfPackSupport>
 
@@ -18,7 +19,14 @@ void use_one_blas_thread() {
 /// UMFPACK through Eigen; the symbolic analysis is reused across the Picard iterations of a step.
 class UmfpackSolver final : public LinearSolver {
  public:
-  UmfpackSolver() { use_one_blas_thread(); }
+  UmfpackSolver() {
+    use_one_blas_thread();
+    // UMFPACK allocates and frees its large workspaces at every factorization; glibc would map
+    // and unmap them from the kernel each time (a quarter of the CPU time, bench/RESULTS.md).
+    // Keeping them in the heap makes a step 1.3 to 2.3 times faster.
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  }
   bool analyze(const SparseMatrix& a) override {
     lu_.analyzePattern(a);
     return lu_.info() == Eigen::Success;

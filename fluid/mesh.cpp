@@ -44,12 +44,74 @@ class UnionFind {
   std::vector<int> parent_;
 };
 
+/// Point location in a set of triangles, on a uniform grid of buckets.
+class DomainLocator {
+ public:
+  DomainLocator(const Domain* domain, double cell) : domain_(domain), cell_(cell), tol_(1e-9 * cell) {
+    if (!exists()) return;
+    lo_ = hi_ = (*domain)[0][0];
+    for (const auto& t : *domain)
+      for (const Vec2& p : t) lo_ = {std::min(lo_.x, p.x), std::min(lo_.y, p.y)}, hi_ = {std::max(hi_.x, p.x), std::max(hi_.y, p.y)};
+    nx_ = static_cast<long>((hi_.x - lo_.x) / cell_) + 1, ny_ = static_cast<long>((hi_.y - lo_.y) / cell_) + 1;
+    std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx_ * ny_));
+    for (std::size_t k = 0; k < domain->size(); ++k) {
+      const auto& t = (*domain)[k];
+      const long i0 = index_x(std::min({t[0].x, t[1].x, t[2].x})), i1 = index_x(std::max({t[0].x, t[1].x, t[2].x}));
+      const long j0 = index_y(std::min({t[0].y, t[1].y, t[2].y})), j1 = index_y(std::max({t[0].y, t[1].y, t[2].y}));
+      for (long j = j0; j <= j1; ++j)
+        for (long i = i0; i <= i1; ++i) cells[j * nx_ + i].push_back(static_cast<int>(k));
+    }
+    start_.assign(cells.size() + 1, 0);
+    for (std::size_t c = 0; c < cells.size(); ++c) start_[c + 1] = start_[c] + static_cast<int>(cells[c].size());
+    for (const auto& c : cells) items_.insert(items_.end(), c.begin(), c.end());
+  }
+  bool exists() const { return domain_ != nullptr && !domain_->empty(); }
+  bool contains(Vec2 p) const {
+    if (!exists() || p.x < lo_.x - tol_ || p.y < lo_.y - tol_ || p.x > hi_.x + tol_ || p.y > hi_.y + tol_)
+      return false;
+    const long c = index_y(p.y) * nx_ + index_x(p.x);
+    for (int k = start_[c]; k < start_[c + 1]; ++k) {
+      const auto& t = (*domain_)[items_[k]];
+      // Signed distances to the three edges; points on an edge (within tol) count as inside.
+      const double d0 = cross(t[1] - t[0], p - t[0]) / norm(t[1] - t[0]);
+      const double d1 = cross(t[2] - t[1], p - t[1]) / norm(t[2] - t[1]);
+      const double d2 = cross(t[0] - t[2], p - t[2]) / norm(t[0] - t[2]);
+      if ((d0 >= -tol_ && d1 >= -tol_ && d2 >= -tol_) || (d0 <= tol_ && d1 <= tol_ && d2 <= tol_)) return true;
+    }
+    return false;
+  }
+
+ private:
+  long index_x(double x) const { return std::clamp(static_cast<long>((x - lo_.x) / cell_), 0L, nx_ - 1); }
+  long index_y(double y) const { return std::clamp(static_cast<long>((y - lo_.y) / cell_), 0L, ny_ - 1); }
+  const Domain* domain_;
+  double cell_;
+  double tol_;  ///< m: a point this close to a triangle counts as in it
+  Vec2 lo_, hi_;
+  long nx_ = 0, ny_ = 0;
+  std::vector<int> start_, items_;
+};
+
 }  // namespace
+
+Domain domain_of(const Mesh& mesh, const std::vector<double>& px, const std::vector<double>& py,
+                 const std::vector<double>& wx, const std::vector<double>& wy) {
+  Domain d;
+  d.reserve(mesh.triangles.size());
+  const std::size_t np = mesh.particle_count;
+  for (const auto& t : mesh.triangles) {
+    std::array<Vec2, 3> tri;
+    for (int k = 0; k < 3; ++k)
+      tri[k] = mesh.is_wall(t[k]) ? Vec2{wx[t[k] - np], wy[t[k] - np]} : Vec2{px[t[k]], py[t[k]]};
+    d.push_back(tri);
+  }
+  return d;
+}
 
 Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
                 const std::vector<double>& wx, const std::vector<double>& wy,
                 const std::vector<std::array<int, 2>>& segments, const MeshParams& params,
-                const std::vector<char>& was_wet) {
+                const Domain* previous) {
   Mesh mesh;
   const std::size_t np = px.size();
   const std::size_t nw = wx.size();
@@ -68,14 +130,8 @@ Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
   const WallAdjacency adjacency(nw, segments);
   const double max_radius = params.alpha * params.h;
   const double contact_gap = params.contact_distance * params.h;
-  const double release_gap = params.release_distance * params.h;
-
-  // Contact (DESIGN.md step 2): a dry wall node gets wet when a particle that shares a candidate
-  // triangle with it lies within the contact distance of the wall surface next to it, and a wet
-  // one stays wet until no such particle is within the release distance (hysteresis: the
-  // stagnation layer's particles come and go without the wall drying under it). A
-  // fluid-wall triangle is kept only when all its wall nodes are wet, so a body approaching a
-  // wall is not joined to it across the gap, while a body in contact stays meshed down to it.
+  const DomainLocator old_domain(previous, params.h);
+  // Distance from particle f to the wall surface next to wall node w, m.
   auto wall_distance = [&](int f, int w) {
     const int iw = w - static_cast<int>(np);
     if (adjacency.start[iw] == adjacency.start[iw + 1]) return norm(X(f) - X(w));
@@ -87,8 +143,14 @@ Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
     return g;
   };
 
-  std::vector<Delaunay::Face_handle> candidates;  // alpha-valid, not wall-only
-  std::vector<double> wall_gap(nw, std::numeric_limits<double>::infinity());
+  // Which triangles are fluid (DESIGN.md step 2). A triangle of the fluid that the last step
+  // ended with (its centroid inside that domain) stays, unless stretched past twice the alpha
+  // radius: so no hole opens inside the fluid or along a wall it touches. A new triangle, outside
+  // that domain, bridges a gap: it must pass the alpha test, and span a gap (its height over its
+  // longest edge) under the contact distance. That is contact: a body approaching a wall, or
+  // another body, joins it only when it arrives. Without a previous domain (the first mesh) the
+  // alpha test alone decides, and fluid-wall triangles must still span less than the contact
+  // distance. Triangles made only of wall nodes are never fluid.
   for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) f->info() = -1;
   for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
     const std::array<int, 3> v{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
@@ -97,24 +159,24 @@ Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
     const Vec2 a = X(v[0]), b = X(v[1]), c = X(v[2]);
     const double area = signed_area(a.x, a.y, b.x, b.y, c.x, c.y);
     if (area <= 0.0) continue;
-    const double radius = norm(b - a) * norm(c - b) * norm(a - c) / (4.0 * area);
-    if (!(radius < max_radius)) continue;
-    candidates.push_back(f);
-    if (walls == 0) continue;
-    for (int w : v)
-      if (mesh.is_wall(w))
-        for (int p : v)
-          if (!mesh.is_wall(p)) wall_gap[w - np] = std::min(wall_gap[w - np], wall_distance(p, w));
-  }
-  for (const auto& f : candidates) {
-    const std::array<int, 3> v{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
-    bool wet = true;
-    for (int w : v)
-      if (mesh.is_wall(w)) {
-        const std::size_t j = w - np;
-        wet = wet && wall_gap[j] < (j < was_wet.size() && was_wet[j] ? release_gap : contact_gap);
-      }
-    if (!wet) continue;
+    const double ab = norm(b - a), bc = norm(c - b), ca = norm(a - c);
+    const double radius = ab * bc * ca / (4.0 * area);
+    // The gap a new triangle bridges: from its particles to the wall next to its wall nodes, or,
+    // between fluid surfaces, its height over its longest edge.
+    double gap = 2.0 * area / std::max({ab, bc, ca});
+    if (walls > 0) {
+      gap = std::numeric_limits<double>::infinity();
+      for (int w : v)
+        if (mesh.is_wall(w))
+          for (int p : v)
+            if (!mesh.is_wall(p)) gap = std::min(gap, wall_distance(p, w));
+    }
+    bool keep;
+    if (old_domain.contains((1.0 / 3.0) * (a + b + c)))
+      keep = radius < 2.0 * max_radius;
+    else
+      keep = radius < max_radius && ((walls == 0 && !old_domain.exists()) || gap < contact_gap);
+    if (!keep) continue;
     f->info() = static_cast<int>(mesh.triangles.size());
     mesh.triangles.push_back(v);
   }

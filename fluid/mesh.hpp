@@ -7,15 +7,19 @@
 #include <cstddef>
 #include <vector>
 
+#include "common/vec2.hpp"
+
 namespace gannet::fluid {
 
 /// Controls of the mesh, all multiples of the particle spacing h.
 struct MeshParams {
   double h = 0.0;                  ///< particle spacing, m
   double alpha = 1.2;              ///< keep a triangle whose circumradius < alpha h
-  double contact_distance = 0.6;   ///< a dry wall node gets wet when a particle comes this close
-  double release_distance = 1.2;   ///< a wet wall node dries when no particle is this close
+  double contact_distance = 0.4;   ///< a new triangle may bridge a gap only under this times h
 };
+
+/// A fluid domain as triangles in coordinates, m.
+using Domain = std::vector<std::array<Vec2, 3>>;
 
 /// The kept triangles over nodes [0, particle_count) (particles) then wall nodes.
 struct Mesh {
@@ -34,11 +38,15 @@ struct Mesh {
 
 /// Builds the mesh. Particles at (px, py), wall nodes at (wx, wy), m, and the wall's surface
 /// segments as pairs of wall-node indices. Triangles made only of wall nodes are dropped.
-/// `wet` flags the wall nodes that were wet in the previous mesh (empty: none).
+/// `previous` is the fluid domain the last step ended with (nullptr for the first mesh).
 Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
                 const std::vector<double>& wx, const std::vector<double>& wy,
                 const std::vector<std::array<int, 2>>& segments, const MeshParams& params,
-                const std::vector<char>& wet = {});
+                const Domain* previous = nullptr);
+
+/// The triangles of `mesh` in coordinates, with particles at (px, py) and walls at (wx, wy), m.
+Domain domain_of(const Mesh& mesh, const std::vector<double>& px, const std::vector<double>& py,
+                 const std::vector<double>& wx, const std::vector<double>& wy);
 
 /// A permutation that puts the points (x, y) in Hilbert order: new index k holds old order[k].
 std::vector<std::size_t> hilbert_order(const std::vector<double>& x, const std::vector<double>& y);

@@ -50,12 +50,14 @@ FluidDef water(double h, double U) {
 
 // A water column at rest in a tank under gravity: p = rho g (H - y), with H the free surface,
 // along the floor and the side walls within 2%, and speeds under 1e-3 m/s after 200 steps.
-// Particles sit at cell centres, h/2 from the walls; the walls rise to the free surface.
+// Particles sit at cell centres, h/2 from the walls, so the contact distance is 0.6 h here; the
+// walls rise to the free surface.
 TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepth) {
   const double h = 0.01, g = 9.81;  // m, m/s^2
   const int n = 10;                 // 10 x 10 particles: a 0.1 m square column
   FluidDef def = water(h, std::sqrt(g * n * h));
   def.gravity = {0.0, -g};
+  def.contact_distance = 0.6;
   const double top = (n - 0.5) * h;
   std::vector<std::array<double, 2>> tank{{0.0, top}, {0.0, 0.5 * h}, {0.0, 0.0}, {n * h, 0.0},
                                           {n * h, 0.5 * h}, {n * h, top}};
@@ -100,7 +102,7 @@ TEST(FluidFlows, TranslatingBlockHasNoPressureAndKeepsItsShape) {
     pmax = std::max(pmax, std::abs(P.p[i]));
     const double x = P.x[i] - u0 * dt * steps, y = P.y[i];
     const long ix = std::lround(x / h), iy = std::lround(y / h);
-    drift = std::max(drift, std::hypot(x - ix * h, y - iy * h));
+    drift = std::max(drift, std::hypot(x - static_cast<double>(ix) * h, y - static_cast<double>(iy) * h));
     sites.insert({ix, iy});
   }
   EXPECT_EQ(sites.size(), start.size());
@@ -110,12 +112,15 @@ TEST(FluidFlows, TranslatingBlockHasNoPressureAndKeepsItsShape) {
 }
 
 // A block falling at U towards a plate from 3 h away, with dt = h/(3U): while its gap at the
-// start of a step is above the contact distance (0.6 h) the plate feels exactly nothing and the
-// block no pressure; the step that starts 1/3 h away is the first with a load.
+// start of a step is above the contact distance the plate feels exactly nothing and the
+// block no pressure; the step that starts 1/3 h away (under the contact distance 0.4 h) is the
+// first with a load.
 TEST(FluidFlows, ApproachingBodyFeelsNoWallUntilItArrives) {
   const double h = 0.001, U = 10.0, dt = h / (3 * U);
   const WallNodes plate = polyline({{-0.02, 0.0}, {0.02, 0.0}}, h);
-  FluidSolver fluid(water(h, U), block(11, 11, h, -5 * h, 3 * h, 0.0, -U));
+  FluidDef def = water(h, U);
+  def.picard_max_iterations = 20;  // the impact step; a run would halve dt instead
+  FluidSolver fluid(def, block(11, 11, h, -5 * h, 3 * h, 0.0, -U));
   for (int s = 1; s <= 9; ++s) {
     fluid.step(dt, plate);
     double f = 0.0, pmax = 0.0;

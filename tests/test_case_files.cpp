@@ -1,0 +1,133 @@
+// Every case file is also a test (STYLE.md rule 10): each cases/*.toml runs for about 10 time
+// steps through the gannet command, and must exit 0 and write sound output. The case files are
+// found at run time, so a new case is tested without touching this file.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cases/case_reader.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The time steps each smoke run takes: end = kSteps * dt of the case.
+constexpr int kSteps = 10;
+/// Data rows that history.csv must have at least (one per step, plus t = 0).
+constexpr int kMinRows = 5;
+constexpr const char* kHistoryHeader =
+    "step,t,dt,particles,elements,fragments,area,kinetic_energy,picard_iterations";
+
+/// Every cases/*.toml, sorted. Strings, not fs::path, which GoogleTest cannot print.
+std::vector<std::string> case_files() {
+  std::vector<std::string> files;
+  const fs::path dir = fs::path(GANNET_SOURCE_DIR) / "cases";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.is_regular_file() && entry.path().extension() == ".toml")
+      files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+/// A test name from a file name: jet_plate.toml -> jet_plate.
+std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string name = fs::path(info.param).stem().string();
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ostringstream text;
+  text << std::ifstream(p).rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::istringstream in(text);
+  for (std::string part; std::getline(in, part, sep);) parts.push_back(part);
+  return parts;
+}
+
+TEST(CaseFiles, ThereAreCaseFiles) {
+  EXPECT_FALSE(case_files().empty()) << "no *.toml in " << GANNET_SOURCE_DIR << "/cases";
+}
+
+class CaseFile : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / fmt::format("gannet_test_case_files_{}_{}",
+                                                   fs::path(GetParam()).stem().string(),
+                                                   std::random_device{}());
+    fs::create_directories(dir_);
+  }
+  /// The output is kept when the test fails, to be looked at.
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  fs::path dir_;
+};
+
+TEST_P(CaseFile, RunsTenStepsWithSoundOutput) {
+  const fs::path file(GetParam());
+  // The case's own time step, as gannet resolves it ("auto" is h / (3 u0)).
+  const gannet::cases::CaseDef def =
+      gannet::cases::resolve_case(gannet::cases::read_case_file(file, {}));
+  ASSERT_TRUE(def.time.dt.has_value());
+  const double end = kSteps * *def.time.dt;
+
+  const fs::path out = dir_ / "out", log = dir_ / "gannet.log";
+  const std::string command = fmt::format(
+      "'{}' run '{}' --set 'time.end={}' --set output.progress=false --out '{}' > '{}' 2>&1",
+      GANNET_BINARY, file.string(), end, out.string(), log.string());
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(status != -1 && WIFEXITED(status)) << command << "\ndid not exit normally";
+  ASSERT_EQ(WEXITSTATUS(status), 0) << command << "\n" << read_text(log);
+
+  for (const char* name : {"case.resolved.toml", "history.csv", "fluid.pvd", "fragments.csv"})
+    EXPECT_TRUE(fs::is_regular_file(out / name)) << name << " is missing from " << out;
+
+  const std::vector<std::string> lines = split(read_text(out / "history.csv"), '\n');
+  ASSERT_FALSE(lines.empty()) << "history.csv is empty";
+  EXPECT_EQ(lines[0].rfind(kHistoryHeader, 0), 0u) << "history.csv header: " << lines[0];
+  const std::size_t columns = split(lines[0], ',').size();
+  int rows = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
+    ++rows;
+    const std::vector<std::string> cells = split(lines[i], ',');
+    ASSERT_EQ(cells.size(), columns) << "history.csv line " << i + 1 << ": " << lines[i];
+    for (std::size_t j = 0; j < cells.size(); ++j) {
+      // A finite number, all of the cell: no nan, inf or empty value.
+      std::string lower = cells[j];
+      for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      char* rest = nullptr;
+      const double v = std::strtod(cells[j].c_str(), &rest);
+      const bool finite = !cells[j].empty() && *rest == '\0' && std::isfinite(v) &&
+                          lower.find("nan") == std::string::npos &&
+                          lower.find("inf") == std::string::npos;
+      ASSERT_TRUE(finite) << "history.csv line " << i + 1 << ", column " << j + 1 << ": '"
+                          << cells[j] << "' is not a finite number";
+    }
+  }
+  EXPECT_GE(rows, kMinRows) << "history.csv has " << rows << " data rows for " << kSteps
+                            << " steps";
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, CaseFile, ::testing::ValuesIn(case_files()), test_name);
+
+}  // namespace
