@@ -1,5 +1,5 @@
 // Tests of the gannet command line (cases/main.cpp): its exit codes (DESIGN.md: 0 success,
-// 2 bad input) and its help. Every run here fails before any simulation starts.
+// 2 bad input, 3 numerical failure) and its help. Every run here stops within a few steps.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -128,3 +128,28 @@ TEST_F(Cli, RunHelpDocumentsOptionsAndExitCodes) {
 }
 
 }  // namespace
+
+// A step that no smaller time step cures (DESIGN.md exit code 3): with one Picard iteration
+// allowed and an unreachable tolerance, the jet's impact step fails at every dt. gannet writes
+// the last good state, says what diverged, where and when, and exits 3.
+TEST_F(Cli, NumericalFailureWritesTheLastGoodStateAndExits3) {
+  const Result r = gannet(
+      "run --set solver.picard_max_iterations=1 --set solver.picard_tolerance=1e-12 "
+      "--set time.max_retries=1 --set output.progress=false --out run");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_TRUE(contains(r.output, "numerical failure"));
+  EXPECT_TRUE(contains(r.output, "Picard iterations did not converge"));
+  EXPECT_TRUE(contains(r.output, "near ("));  // where
+  EXPECT_TRUE(contains(r.output, "from t = "));  // when
+  // The last good state: the history up to the failed step, and its VTK frame.
+  std::ifstream history(dir_ / "run" / "history.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(history, line)) {
+    EXPECT_EQ(line.find("nan"), std::string::npos);
+    ++rows;
+  }
+  EXPECT_GE(rows, 2);
+  EXPECT_TRUE(fs::exists(dir_ / "run" / "fluid.pvd"));
+  EXPECT_TRUE(fs::exists(dir_ / "run" / "case.resolved.toml"));
+}
