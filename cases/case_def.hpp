@@ -16,9 +16,16 @@ namespace gannet::cases {
 /// A fluid body: the particles seeded at t = 0.
 struct BodyDef {
   std::string name;           ///< unique among bodies; addressed by --set body.<name>.<key>
-  std::string shape = "rectangle";  ///< "rectangle"
-  Vec2 center{0.0, 0.0};      ///< centre of the shape, m
-  Vec2 size{0.0, 0.0};        ///< rectangle width and height, m (> 0)
+  /// "rectangle" (keys center, size), "bird_hemi" or "bird_flat" (keys tip, radius, length and
+  /// optionally direction). bird_hemi: a semicircular nose of radius R facing `direction`, then
+  /// a straight part, area 2R(length - R) + pi R^2/2; bird_flat: a 2R x length rectangle.
+  std::string shape = "rectangle";
+  Vec2 center{0.0, 0.0};      ///< rectangle: centre of the shape, m
+  Vec2 size{0.0, 0.0};        ///< rectangle: width and height, m (> 0)
+  Vec2 tip{0.0, 0.0};         ///< bird: the nose tip (centre of the front face for bird_flat), m
+  double radius = 0.0;        ///< bird: semi-width R, m (> 0)
+  double length = 0.0;        ///< bird: total length, tip to tail, m (>= 2R for bird_hemi)
+  Vec2 direction{0.0, -1.0};  ///< bird: where the nose points (non-zero; normalised when used)
   Vec2 velocity{0.0, 0.0};    ///< initial velocity, m/s
   SourceLocation where;       ///< where the [[body]] table starts
 };

@@ -16,6 +16,8 @@
 
 #include <toml++/toml.h>
 
+#include "cases/scenario.hpp"
+
 namespace gannet::cases {
 namespace {
 
@@ -42,7 +44,9 @@ const std::vector<TableSchema>& schema() {
       {"domain", false, {"box"}},
       {"coupling", false, {"scheme"}},
       {"output", false, {"vtk_interval", "progress"}},
-      {"body", true, {"name", "shape", "center", "size", "velocity"}},
+      {"body",
+       true,
+       {"name", "shape", "center", "size", "tip", "radius", "length", "direction", "velocity"}},
       {"target", true, {"name", "type", "start", "end", "node_spacing"}},
       {"probe", true, {"name", "type", "target", "at", "times"}},
   };
@@ -512,18 +516,63 @@ class Reader {
     o.progress = boolean(s, "progress", o.progress);
   }
 
+  /// The keys of each body shape, for messages.
+  static std::string shape_keys(const std::string& shape) {
+    return shape == "rectangle" ? "a rectangle body takes center and size"
+                                : fmt::format("a {} body takes tip, radius, length and optionally "
+                                              "direction",
+                                              shape);
+  }
+
   void read_bodies(const toml::table& root, CaseDef& def) const {
     for (const Scope& s : elements(root, "body")) {
       BodyDef b;
       b.where = where(s.anchor);
       b.name = s.prefix.substr(std::string_view("body.").size());
-      b.shape = choice(s, "shape", std::nullopt, {"rectangle"});
-      b.center = vec2(s, "center", std::nullopt, "m", "[0.0, 0.051]");
-      b.size = vec2(s, "size", std::nullopt, "m", "[0.020, 0.100]");
-      if (!(b.size.x > 0.0 && b.size.y > 0.0))
-        fail_at(s, "size",
-                fmt::format("must be positive (width, height) in m, not {}", show(*s.get("size"))),
-                "Set size = [width, height], e.g. size = [0.020, 0.100]");
+      b.shape = choice(s, "shape", std::nullopt, {"rectangle", "bird_hemi", "bird_flat"});
+      const bool rectangle = b.shape == "rectangle";
+      const std::string keys = shape_keys(b.shape);
+      // Keys of the other shapes are errors, not silently ignored.
+      for (std::string_view key : rectangle ? std::vector<std::string_view>{"tip", "radius", "length",
+                                                                            "direction"}
+                                            : std::vector<std::string_view>{"center", "size"})
+        if (s.get(key))
+          fail_at(s, key, fmt::format("is not used by a {} body ({})", b.shape, keys),
+                  fmt::format("Remove it: {}", keys));
+      // A missing key: the message names the keys the shape needs.
+      auto need = [&](std::string_view key, std::string_view example) {
+        if (s.get(key) == nullptr)
+          fail(s.anchor, s.dotted(key),
+               fmt::format("is required but missing from {} ({})", s.header, keys),
+               fmt::format("Add {} = {} to {}", key, example, s.header));
+      };
+      if (rectangle) {
+        need("center", "[0.0, 0.051]");
+        need("size", "[0.020, 0.100]");
+        b.center = vec2(s, "center", std::nullopt, "m", "[0.0, 0.051]");
+        b.size = vec2(s, "size", std::nullopt, "m", "[0.020, 0.100]");
+        if (!(b.size.x > 0.0 && b.size.y > 0.0))
+          fail_at(s, "size",
+                  fmt::format("must be positive (width, height) in m, not {}", show(*s.get("size"))),
+                  "Set size = [width, height], e.g. size = [0.020, 0.100]");
+      } else {
+        need("tip", "[0.0, 0.075]");
+        need("radius", "0.06");
+        need("length", b.shape == "bird_hemi" ? "0.18" : "0.16712");
+        b.tip = vec2(s, "tip", std::nullopt, "m", "[0.0, 0.075]");
+        b.radius = number(s, "radius", std::nullopt, kPositive, "m", "0.06");
+        b.length = number(s, "length", std::nullopt, kPositive, "m", "0.18");
+        if (b.shape == "bird_hemi" && !(b.length >= 2.0 * b.radius))
+          fail_at(s, "length",
+                  fmt::format("must be at least 2 radius = {} m for a bird_hemi (a nose of "
+                              "radius R, then a straight part), not {}",
+                              2.0 * b.radius, b.length),
+                  fmt::format("Set length >= 2 radius, e.g. length = {} (3 R)", 3.0 * b.radius));
+        b.direction = vec2(s, "direction", b.direction, "", "[0.0, -1.0]");
+        if (!(norm(b.direction) > 0.0))
+          fail_at(s, "direction", "must not be the zero vector",
+                  "Set direction to where the nose points, e.g. direction = [0.0, -1.0]");
+      }
       b.velocity = vec2(s, "velocity", b.velocity, "m/s", "[0.0, -10.0]");
       def.bodies.push_back(std::move(b));
     }
@@ -612,50 +661,12 @@ CaseDef read_case_text(const std::string& text, const std::string& source,
 // ---------------------------------------------------------------------------------------------
 // Geometry, for resolve_case.
 
-Box box_of(const BodyDef& b) {
-  return {b.center - 0.5 * b.size, b.center + 0.5 * b.size};
-}
-
-double distance_to_box(Vec2 p, const Box& b) {
-  const double dx = std::max({b.lo.x - p.x, 0.0, p.x - b.hi.x});
-  const double dy = std::max({b.lo.y - p.y, 0.0, p.y - b.hi.y});
-  return std::hypot(dx, dy);
-}
-
-/// Whether the segment [a, b] meets the box (Liang-Barsky clipping).
-bool segment_meets_box(Vec2 a, Vec2 b, const Box& box) {
-  const Vec2 d = b - a;
-  const double p[4] = {-d.x, d.x, -d.y, d.y};
-  const double q[4] = {a.x - box.lo.x, box.hi.x - a.x, a.y - box.lo.y, box.hi.y - a.y};
-  double t0 = 0.0, t1 = 1.0;
-  for (int i = 0; i < 4; ++i) {
-    if (p[i] == 0.0) {
-      if (q[i] < 0.0) return false;
-    } else if (p[i] < 0.0) {
-      t0 = std::max(t0, q[i] / p[i]);
-    } else {
-      t1 = std::min(t1, q[i] / p[i]);
-    }
-    if (t0 > t1) return false;
-  }
-  return true;
-}
-
-/// The distance between a box and the segment [a, b], m; 0 when they meet.
-double distance_box_segment(const Box& box, Vec2 a, Vec2 b) {
-  if (segment_meets_box(a, b, box)) return 0.0;
-  double d = std::min(distance_to_box(a, box), distance_to_box(b, box));
-  for (Vec2 c : {box.lo, box.hi, Vec2{box.lo.x, box.hi.y}, Vec2{box.hi.x, box.lo.y}})
-    d = std::min(d, distance_to_segment(c, a, b));
-  return d;
-}
-
 /// The gap between a body and the nearest target, m; 0 when there is no target.
 double gap_to_targets(const BodyDef& b, const std::vector<TargetDef>& targets) {
   if (targets.empty()) return 0.0;
   double gap = kInf;
   for (const TargetDef& t : targets)
-    gap = std::min(gap, distance_box_segment(box_of(b), t.start, t.end));
+    gap = std::min(gap, body_segment_distance(b, t.start, t.end));
   return gap;
 }
 
@@ -666,34 +677,42 @@ std::string key_of(const BodyDef& b) {
 void check_bodies(const CaseDef& def) {
   const double h = def.fluid.spacing;
   for (const BodyDef& b : def.bodies) {
-    if (b.size.x < h || b.size.y < h)
+    if (b.shape == "rectangle" && (b.size.x < h || b.size.y < h))
       throw InputError(
           b.where, key_of(b),
           fmt::format("is empty: its size [{}, {}] m has a side under the spacing h = {} m, "
                       "so it holds no particle",
                       b.size.x, b.size.y, h),
           "Make both sides of size at least one spacing, or reduce fluid.spacing");
+    if (b.shape != "rectangle" && (b.radius < h || b.length < 2.0 * h))
+      throw InputError(
+          b.where, key_of(b),
+          fmt::format("is too small for the spacing h = {} m: radius {} m must be at least h "
+                      "and length {} m at least 2 h",
+                      h, b.radius, b.length),
+          "Enlarge radius and length, or reduce fluid.spacing");
     for (const TargetDef& t : def.targets) {
-      const double d = distance_box_segment(box_of(b), t.start, t.end);
+      const double d = body_segment_distance(b, t.start, t.end);
       if (d < 0.5 * h)
         throw InputError(
             b.where, key_of(b),
             fmt::format("overlaps target '{}': its gap to the wall is {:.4g} m, under half "
                         "a spacing ({} m)",
                         t.name, d, 0.5 * h),
-            "Move the body (its center) so that it clears the target by at least half a "
-            "spacing, e.g. one spacing");
+            fmt::format("Move the body (its {}) so that it clears the target by at least half "
+                        "a spacing, e.g. one spacing",
+                        b.shape == "rectangle" ? "center" : "tip"));
     }
   }
 }
 
 Box auto_domain(const CaseDef& def) {
-  Box box = box_of(def.bodies.front());
+  Box box = body_box(def.bodies.front());
   auto grow = [&](Vec2 p) {
     box.lo = {std::min(box.lo.x, p.x), std::min(box.lo.y, p.y)};
     box.hi = {std::max(box.hi.x, p.x), std::max(box.hi.y, p.y)};
   };
-  for (const BodyDef& b : def.bodies) grow(box_of(b).lo), grow(box_of(b).hi);
+  for (const BodyDef& b : def.bodies) grow(body_box(b).lo), grow(body_box(b).hi);
   for (const TargetDef& t : def.targets) grow(t.start), grow(t.end);
   const double margin = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
   return {box.lo - Vec2{margin, margin}, box.hi + Vec2{margin, margin}};
@@ -764,7 +783,7 @@ CaseDef resolve_case(CaseDef def) {
     def.domain_auto = false;
   }
   for (const BodyDef& b : def.bodies) {
-    const Box box = box_of(b);
+    const Box box = body_box(b);
     if (!def.fluid.domain.contains(box.lo) || !def.fluid.domain.contains(box.hi))
       throw InputError(b.where, key_of(b), "lies (at least partly) outside the domain box",
                        "Enlarge [domain] box, or set box = \"auto\"");
@@ -813,7 +832,7 @@ CaseDef resolve_case(CaseDef def) {
       const double speed = norm(b.velocity);
       if (speed == 0.0) continue;
       const Vec2 d = (1.0 / speed) * b.velocity;
-      const double extent = std::abs(b.size.x * d.x) + std::abs(b.size.y * d.y);
+      const double extent = body_extent(b, d);
       end = std::max(end, (gap_to_targets(b, def.targets) + 1.2 * extent) / speed);
     }
     def.time.end = end;
@@ -864,8 +883,15 @@ std::string to_toml(const CaseDef& def) {
     s += "\n[[body]]\n";
     line("name", quoted(b.name));
     line("shape", quoted(b.shape));
-    line("center", vec(b.center), "m");
-    line("size", vec(b.size), "m");
+    if (b.shape == "rectangle") {
+      line("center", vec(b.center), "m");
+      line("size", vec(b.size), "m");
+    } else {
+      line("tip", vec(b.tip), "m");
+      line("radius", num(b.radius), "m");
+      line("length", num(b.length), "m");
+      line("direction", vec(b.direction));
+    }
     line("velocity", vec(b.velocity), "m/s");
   }
   for (const TargetDef& t : def.targets) {

@@ -14,6 +14,7 @@
 #include "cases/default_case.hpp"
 #include "cases/runner.hpp"
 #include "common/error.hpp"
+#include "postproc/render.hpp"
 
 namespace {
 
@@ -91,6 +92,57 @@ int run_command(const RunOptions& opt) {
   return cases::run_case(def, opt.out_dir);
 }
 
+// ---------------------------------------------------------------------------------------------
+// gannet render RUN_DIR [--field pressure|velocity|fragment] [--every N]
+
+struct RenderCliOptions {
+  std::string run_dir;
+  std::string field = "pressure";
+  std::size_t every = 1;
+};
+
+CLI::App* setup_render(CLI::App& app, RenderCliOptions& opt) {
+  CLI::App* render = app.add_subcommand(
+      "render", "Render the frames of a run as PNGs in RUN_DIR/render/, and an animation of them");
+  render->add_option("run_dir", opt.run_dir, "The output folder of a run (its --out DIR)")
+      ->type_name("RUN_DIR")
+      ->required();
+  render->add_option("--field", opt.field,
+                     "The colouring of the fluid: pressure (Pa), velocity (magnitude, m/s) or "
+                     "fragment (id)")
+      ->check(CLI::IsMember({"pressure", "velocity", "fragment"}))
+      ->capture_default_str();
+  render->add_option("--every", opt.every, "Render every N-th frame of fluid.pvd")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  render->footer(
+      "Writes RUN_DIR/render/frame_00000.png, ... (1280x720), view.json (the world-to-pixel "
+      "map), and animation.mp4 when ffmpeg is installed (else animation.gif with ImageMagick).\n"
+      "Without DISPLAY it starts a private Xvfb (apt-get install xvfb xauth).\n"
+      "\n"
+      "Exit codes:\n"
+      "  0  success\n"
+      "  2  bad input: RUN_DIR or its fluid.pvd is missing\n"
+      "\n"
+      "Examples:\n"
+      "  gannet run --out out && gannet render out\n"
+      "  gannet render out --field velocity --every 2");
+  return render;
+}
+
+int render_command(const RenderCliOptions& opt) {
+  postproc::RenderOptions ro;
+  ro.run_dir = opt.run_dir;
+  ro.field = postproc::parse_render_field(opt.field);
+  ro.every = opt.every;
+  const postproc::RenderResult r = postproc::render_run(ro);
+  std::cerr << fmt::format("gannet: {} frame(s) in {}{}\n", r.frames,
+                           (std::filesystem::path(opt.run_dir) / "render").string(),
+                           r.animation.empty() ? "" : ", animation " + r.animation.string());
+  return kExitSuccess;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,6 +156,8 @@ int main(int argc, char** argv) {
   });
   RunOptions run_options;
   const CLI::App* run = setup_run(app, run_options);
+  RenderCliOptions render_options;
+  const CLI::App* render = setup_render(app, render_options);
 
   try {
     try {
@@ -112,6 +166,7 @@ int main(int argc, char** argv) {
       return app.exit(e) == 0 ? kExitSuccess : kExitBadInput;  // --help and --version give 0
     }
     if (run->parsed()) return run_command(run_options);
+    if (render->parsed()) return render_command(render_options);
     return kExitBadInput;
   } catch (const InputError& e) {
     std::cerr << "gannet: error: " << e.what() << "\n";

@@ -19,8 +19,14 @@ find_package(SUNDIALS 6.4 QUIET COMPONENTS ida nvecserial sunmatrixdense sunlins
 gannet_require(SUNDIALS_FOUND "SUNDIALS 6.4 (IDA)" libsundials-dev)
 find_package(box2d 2.4 QUIET)
 gannet_require(box2d_FOUND "Box2D 2.4" libbox2d-dev)
+# Debian's VTK is built with MPI: its VTK::mpi target names MPI::MPI_C, which must exist once the
+# rendering modules are linked, and FindMPI needs the C language for it.
+if(NOT TARGET MPI::MPI_C)
+  enable_language(C)
+  find_package(MPI QUIET COMPONENTS C)
+endif()
 find_package(VTK 9.1 QUIET COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingCore
-  RenderingOpenGL2 InteractionStyle RenderingFreeType FiltersGeometry)
+  RenderingOpenGL2 InteractionStyle RenderingFreeType RenderingAnnotation FiltersGeometry)
 gannet_require(VTK_FOUND "VTK 9.1" libvtk9-dev)
 find_package(tomlplusplus 3 QUIET)
 gannet_require(tomlplusplus_FOUND "toml++ 3" libtomlplusplus-dev)

@@ -4,5 +4,6 @@ file(GLOB GANNET_POSTPROC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(gannet_postproc STATIC ${GANNET_POSTPROC_SOURCES})
 target_link_libraries(gannet_postproc PUBLIC gannet_common
   PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMisc VTK::IOXML
-  VTK::IOImage gannet_warnings)
+  VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType
+  VTK::RenderingAnnotation VTK::FiltersGeometry gannet_warnings)
 vtk_module_autoinit(TARGETS gannet_postproc MODULES ${VTK_LIBRARIES})

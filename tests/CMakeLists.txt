@@ -27,3 +27,7 @@ endforeach()
 if(TARGET test_postproc)
   target_link_libraries(test_postproc PRIVATE VTK::IOXML VTK::IOXMLParser VTK::CommonDataModel)
 endif()
+# test_render decodes the rendered PNG with VTK's reader.
+if(TARGET test_render)
+  target_link_libraries(test_render PRIVATE VTK::IOImage VTK::CommonCore VTK::CommonDataModel)
+endif()

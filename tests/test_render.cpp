@@ -1,0 +1,161 @@
+// gannet render, end to end: a short run of the default jet case, then its frames.
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <set>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Runs a shell command; returns its exit status (-1 when it did not exit normally).
+int run(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+double json_number(const std::string& json, const std::string& key) {
+  std::smatch m;
+  const std::regex re("\"" + key + R"("\s*:\s*([-+0-9.eE]+))");
+  if (!std::regex_search(json, m, re)) return std::nan("");
+  return std::stod(m[1].str());
+}
+
+std::array<double, 2> json_pair(const std::string& json, const std::string& key) {
+  std::smatch m;
+  const std::regex re("\"" + key + R"("\s*:\s*\[\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*\])");
+  if (!std::regex_search(json, m, re)) return {std::nan(""), std::nan("")};
+  return {std::stod(m[1].str()), std::stod(m[2].str())};
+}
+
+class RenderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() /
+                        ("gannet_test_render_" + std::to_string(::getpid())));
+    fs::remove_all(*dir_);
+    run_rc_ = run(std::string(GANNET_BINARY) +
+                  " run --set time.end=3.4e-4 --set output.vtk_interval=1e-4"
+                  " --set output.progress=false --out '" + dir_->string() + "' > '" +
+                  (fs::temp_directory_path() / "gannet_test_render_run.log").string() + "' 2>&1");
+    if (run_rc_ == 0)
+      render_rc_ = run(std::string(GANNET_BINARY) + " render '" + dir_->string() +
+                       "' --field pressure");
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(*dir_, ec);
+    delete dir_;
+  }
+  static fs::path* dir_;
+  static int run_rc_, render_rc_;
+};
+fs::path* RenderTest::dir_ = nullptr;
+int RenderTest::run_rc_ = -1;
+int RenderTest::render_rc_ = -1;
+
+TEST_F(RenderTest, RunAndRenderSucceed) {
+  ASSERT_EQ(run_rc_, 0) << "gannet run failed";
+  EXPECT_TRUE(fs::is_regular_file(*dir_ / "fluid.pvd"));
+  ASSERT_EQ(render_rc_, 0) << "gannet render failed";
+  EXPECT_TRUE(fs::is_regular_file(*dir_ / "render" / "frame_00000.png"));
+  EXPECT_TRUE(fs::is_regular_file(*dir_ / "render" / "view.json"));
+}
+
+TEST_F(RenderTest, FrameIs1280x720) {
+  ASSERT_EQ(render_rc_, 0);
+  const std::string png = slurp(*dir_ / "render" / "frame_00000.png");
+  ASSERT_GE(png.size(), 24u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned>(static_cast<unsigned char>(png[at])) << 24) |
+           (static_cast<unsigned>(static_cast<unsigned char>(png[at + 1])) << 16) |
+           (static_cast<unsigned>(static_cast<unsigned char>(png[at + 2])) << 8) |
+           static_cast<unsigned>(static_cast<unsigned char>(png[at + 3]));
+  };
+  EXPECT_EQ(be32(16), 1280u);
+  EXPECT_EQ(be32(20), 720u);
+}
+
+TEST_F(RenderTest, FluidColoursSitWhereTheFluidIs) {
+  ASSERT_EQ(render_rc_, 0);
+  vtkNew<vtkPNGReader> reader;
+  const std::string file = (*dir_ / "render" / "frame_00000.png").string();
+  reader->SetFileName(file.c_str());
+  reader->Update();
+  vtkImageData* img = reader->GetOutput();
+  int dims[3];
+  img->GetDimensions(dims);
+  ASSERT_EQ(dims[0], 1280);
+  ASSERT_EQ(dims[1], 720);
+  const int nc = img->GetNumberOfScalarComponents();
+  ASSERT_GE(nc, 3);
+  // vtkPNGReader puts row 0 at the bottom; view.json counts rows from the top.
+  auto rgb = [&](int col, int row_from_top) {
+    std::array<int, 3> c{};
+    for (int k = 0; k < 3; ++k)
+      c[k] = static_cast<int>(img->GetScalarComponentAsDouble(col, dims[1] - 1 - row_from_top, 0, k));
+    return c;
+  };
+  const std::array<int, 3> white{255, 255, 255};
+
+  // Not one flat colour.
+  std::set<std::array<int, 3>> colours;
+  for (int r = 0; r < 720; r += 7)
+    for (int c = 0; c < 1280; c += 7) colours.insert(rgb(c, r));
+  EXPECT_GT(colours.size(), 10u);
+
+  const std::string json = slurp(*dir_ / "render" / "view.json");
+  const double scale = json_number(json, "scale_px_per_m");
+  const auto origin = json_pair(json, "origin_px");
+  ASSERT_TRUE(std::isfinite(scale) && scale > 0) << json;
+  ASSERT_TRUE(std::isfinite(origin[0]) && std::isfinite(origin[1])) << json;
+  auto at = [&](double x, double y) {
+    const int col = static_cast<int>(std::floor(origin[0] + scale * x));
+    const int row = static_cast<int>(std::floor(origin[1] - scale * y));
+    EXPECT_TRUE(col >= 0 && col < 1280 && row >= 0 && row < 720) << x << ", " << y;
+    return rgb(std::clamp(col, 0, 1279), std::clamp(row, 0, 719));
+  };
+  EXPECT_NE(at(0.0, 0.05), white) << "the jet's centre is background";
+  EXPECT_EQ(at(0.09, 0.09), white) << "far from the fluid is not background";
+}
+
+TEST(Render, MissingFolderIsBadInput) {
+  const fs::path missing = fs::temp_directory_path() / "gannet_test_render_no_such_folder";
+  std::error_code ec;
+  fs::remove_all(missing, ec);
+  EXPECT_EQ(run(std::string(GANNET_BINARY) + " render '" + missing.string() + "' 2>/dev/null"), 2);
+}
+
+TEST(Render, FolderWithoutPvdIsBadInput) {
+  const fs::path empty = fs::temp_directory_path() / ("gannet_test_render_empty_" + std::to_string(::getpid()));
+  fs::create_directories(empty);
+  EXPECT_EQ(run(std::string(GANNET_BINARY) + " render '" + empty.string() + "' 2>/dev/null"), 2);
+  fs::remove_all(empty);
+}
+
+}  // namespace
