@@ -33,9 +33,15 @@ struct BodyDef {
 /// A target: what the fluid hits.
 struct TargetDef {
   std::string name;            ///< unique among targets; history columns <name>.fx, <name>.fy
-  std::string type = "rigid_plate";  ///< "rigid_plate"
+  std::string type = "rigid_plate";  ///< "rigid_plate" or "rigid_leading_edge"
   Vec2 start{0.0, 0.0};        ///< rigid_plate: first end of the wall, m
   Vec2 end{0.0, 0.0};          ///< rigid_plate: second end of the wall, m
+  /// rigid_leading_edge: the nose's B-spline control points, m (>= degree + 1 of them)
+  std::vector<Vec2> nose;
+  int degree = 2;              ///< rigid_leading_edge: the nose's B-spline degree (>= 1)
+  /// rigid_leading_edge: corners after the nose's last point, m; the outline runs nose end ->
+  /// these -> nose start
+  std::vector<Vec2> straight;
   std::optional<double> node_spacing;  ///< wall node spacing, m; default: the fluid spacing h
   SourceLocation where;
 };

@@ -12,11 +12,13 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string_view>
 
 #include <toml++/toml.h>
 
 #include "cases/scenario.hpp"
+#include "structure/rigid_leading_edge.hpp"
 
 namespace gannet::cases {
 namespace {
@@ -47,7 +49,7 @@ const std::vector<TableSchema>& schema() {
       {"body",
        true,
        {"name", "shape", "center", "size", "tip", "radius", "length", "direction", "velocity"}},
-      {"target", true, {"name", "type", "start", "end", "node_spacing"}},
+      {"target", true, {"name", "type", "start", "end", "nose", "degree", "straight", "node_spacing"}},
       {"probe", true, {"name", "type", "target", "at", "times"}},
   };
   return tables;
@@ -429,6 +431,38 @@ class Reader {
     return {*x, *y};
   }
 
+  /// An array of points [[x, y], ...], each a 2-array of finite numbers; at least `min_count`.
+  std::vector<Vec2> points(const Scope& s, std::string_view key, std::size_t min_count,
+                           std::string_view unit, std::string_view example) const {
+    const toml::node* n = s.get(key);
+    if (n == nullptr) {
+      if (min_count == 0) return {};
+      missing(s, key, example);
+    }
+    const toml::array* a = n->as_array();
+    if (a == nullptr)
+      fail(n, s.dotted(key),
+           fmt::format("must be an array of points [x, y]{}, not {}", in_unit(unit), show(*n)),
+           fmt::format("Write it as {} = {}", key, example));
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = *a->get(i);
+      const toml::array* xy = e.as_array();
+      std::optional<double> x, y;
+      if (xy && xy->size() == 2) {
+        x = as_double(*xy->get(0));
+        y = as_double(*xy->get(1));
+      }
+      if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y))
+        fail(&e, s.dotted(key),
+             fmt::format("point {} must be an array of 2 numbers{}, not {}", i + 1, in_unit(unit),
+                         show(e)),
+             fmt::format("Write each point as [x, y], e.g. {} = {}", key, example));
+      out.push_back({*x, *y});
+    }
+    return out;
+  }
+
   // The tables.
 
   void read_case(const Scope& s, CaseDef& def, const std::string& default_name) const {
@@ -587,14 +621,66 @@ class Reader {
       TargetDef t;
       t.where = where(s.anchor);
       t.name = s.prefix.substr(std::string_view("target.").size());
-      t.type = choice(s, "type", std::nullopt, {"rigid_plate"});
-      t.start = vec2(s, "start", std::nullopt, "m", "[-0.1, 0.0]");
-      t.end = vec2(s, "end", std::nullopt, "m", "[0.1, 0.0]");
-      if (t.start.x == t.end.x && t.start.y == t.end.y)
-        fail_at(s, "end", "is the same point as start", "Give the plate two distinct ends");
+      t.type = choice(s, "type", std::nullopt, {"rigid_plate", "rigid_leading_edge"});
+      const bool plate = t.type == "rigid_plate";
+      const std::string keys =
+          plate ? "a rigid_plate takes start, end and optionally node_spacing"
+                : "a rigid_leading_edge takes nose, degree, straight and optionally node_spacing";
+      // Keys of the other type are errors, not silently ignored.
+      for (std::string_view key : plate ? std::vector<std::string_view>{"nose", "degree", "straight"}
+                                        : std::vector<std::string_view>{"start", "end"})
+        if (s.get(key))
+          fail_at(s, key, fmt::format("is not used by a {} target ({})", t.type, keys),
+                  fmt::format("Remove it: {}", keys));
       if (s.get("node_spacing"))
         t.node_spacing = number(s, "node_spacing", std::nullopt, kPositive, "m", "1.0e-3");
+      if (plate) {
+        t.start = vec2(s, "start", std::nullopt, "m", "[-0.1, 0.0]");
+        t.end = vec2(s, "end", std::nullopt, "m", "[0.1, 0.0]");
+        if (t.start.x == t.end.x && t.start.y == t.end.y)
+          fail_at(s, "end", "is the same point as start", "Give the plate two distinct ends");
+      } else {
+        read_leading_edge(s, def, t);
+      }
       def.targets.push_back(std::move(t));
+    }
+  }
+
+  /// The keys of a rigid_leading_edge, then a trial construction: what the target's own
+  /// checks reject (no apex, a spacing too small for Box2D) becomes an InputError here.
+  void read_leading_edge(const Scope& s, const CaseDef& def, TargetDef& t) const {
+    constexpr std::string_view nose_example = "[[-0.040, -0.100], [0.0, 0.100], [0.040, -0.100]]";
+    t.degree = integer(s, "degree", t.degree, 1, "2");
+    t.nose = points(s, "nose", 1, "m", nose_example);
+    if (t.nose.size() < static_cast<std::size_t>(t.degree) + 1)
+      fail_at(s, "nose",
+              fmt::format("has {} control point{}, too few for a B-spline of degree {}: it needs "
+                          "at least degree + 1 = {}",
+                          t.nose.size(), t.nose.size() == 1 ? "" : "s", t.degree, t.degree + 1),
+              fmt::format("Give at least {} control points, e.g. nose = {} with degree = 2, or "
+                          "lower degree",
+                          t.degree + 1, nose_example));
+    t.straight = points(s, "straight", 0, "m", "[[0.0, -0.300]]");
+    try {
+      structure::RigidLeadingEdgeDef e;
+      e.name = t.name;
+      e.nose_control_points = t.nose;
+      e.degree = t.degree;
+      e.straight_points = t.straight;
+      e.node_spacing = t.node_spacing.value_or(def.fluid.spacing);
+      const structure::RigidLeadingEdge edge(e);
+    } catch (const std::invalid_argument& error) {
+      const std::string what = error.what();
+      const bool spacing = what.find("': node_spacing") != std::string::npos;
+      const bool apex = what.find("no apex") != std::string::npos;
+      fail(s.anchor, spacing ? s.dotted("node_spacing") : apex ? s.dotted("nose") : s.prefix,
+           fmt::format("is not a valid leading edge: {}", what),
+           spacing ? "Increase node_spacing (it defaults to the fluid spacing h)"
+           : apex  ? "Give nose control points whose curve has a highest point with a horizontal "
+                     "tangent inside it, e.g. nose = [[-0.040, -0.100], [0.0, 0.100], "
+                     "[0.040, -0.100]]"
+                   : "Check nose, straight and node_spacing: the outline must be a closed "
+                     "polygon enclosing an area, its segments longer than node_spacing allows");
     }
   }
 
@@ -661,12 +747,72 @@ CaseDef read_case_text(const std::string& text, const std::string& source,
 // ---------------------------------------------------------------------------------------------
 // Geometry, for resolve_case.
 
+/// A target's wall as a polyline, m: a plate's two ends, or a leading edge's wall nodes
+/// (closed), built by the target itself.
+struct Outline {
+  std::vector<Vec2> points;
+  bool closed = false;
+  std::size_t segments() const { return closed ? points.size() : points.size() - 1; }
+  Vec2 a(std::size_t i) const { return points[i]; }
+  Vec2 b(std::size_t i) const { return points[(i + 1) % points.size()]; }
+};
+
+/// @pre t was read (and so checked) by the Reader; h is the fluid spacing, m.
+Outline outline_of(const TargetDef& t, double h) {
+  if (t.type == "rigid_plate") return {{t.start, t.end}, false};
+  structure::RigidLeadingEdgeDef e;
+  e.name = t.name;
+  e.nose_control_points = t.nose;
+  e.degree = t.degree;
+  e.straight_points = t.straight;
+  e.node_spacing = t.node_spacing.value_or(h);
+  const structure::WallGeometry w = structure::RigidLeadingEdge(e).wall();
+  Outline o;
+  o.closed = w.closed;
+  for (std::size_t i = 0; i < w.x.size(); ++i) o.points.push_back({w.x[i], w.y[i]});
+  return o;
+}
+
+std::vector<Outline> outlines_of(const CaseDef& def) {
+  std::vector<Outline> out;
+  for (const TargetDef& t : def.targets) out.push_back(outline_of(t, def.fluid.spacing));
+  return out;
+}
+
+/// Whether p lies inside the closed polygon (ray crossing).
+bool inside(const Outline& o, Vec2 p) {
+  if (!o.closed) return false;
+  bool in = false;
+  for (std::size_t i = 0; i < o.segments(); ++i) {
+    const Vec2 a = o.a(i), b = o.b(i);
+    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x))
+      in = !in;
+  }
+  return in;
+}
+
+/// The distance between a body and a target's outline, m; 0 when they meet or the body lies
+/// inside a closed outline.
+double body_outline_distance(const BodyDef& b, const Outline& o) {
+  if (inside(o, b.shape == "rectangle" ? b.center : b.tip)) return 0.0;
+  double d = kInf;
+  for (std::size_t i = 0; i < o.segments(); ++i)
+    d = std::min(d, body_segment_distance(b, o.a(i), o.b(i)));
+  return d;
+}
+
+double point_outline_distance(Vec2 p, const Outline& o) {
+  double d = kInf;
+  for (std::size_t i = 0; i < o.segments(); ++i)
+    d = std::min(d, distance_to_segment(p, o.a(i), o.b(i)));
+  return d;
+}
+
 /// The gap between a body and the nearest target, m; 0 when there is no target.
-double gap_to_targets(const BodyDef& b, const std::vector<TargetDef>& targets) {
-  if (targets.empty()) return 0.0;
+double gap_to_targets(const BodyDef& b, const std::vector<Outline>& outlines) {
+  if (outlines.empty()) return 0.0;
   double gap = kInf;
-  for (const TargetDef& t : targets)
-    gap = std::min(gap, body_segment_distance(b, t.start, t.end));
+  for (const Outline& o : outlines) gap = std::min(gap, body_outline_distance(b, o));
   return gap;
 }
 
@@ -674,7 +820,7 @@ std::string key_of(const BodyDef& b) {
   return "body." + b.name;
 }
 
-void check_bodies(const CaseDef& def) {
+void check_bodies(const CaseDef& def, const std::vector<Outline>& outlines) {
   const double h = def.fluid.spacing;
   for (const BodyDef& b : def.bodies) {
     if (b.shape == "rectangle" && (b.size.x < h || b.size.y < h))
@@ -691,8 +837,9 @@ void check_bodies(const CaseDef& def) {
                       "and length {} m at least 2 h",
                       h, b.radius, b.length),
           "Enlarge radius and length, or reduce fluid.spacing");
-    for (const TargetDef& t : def.targets) {
-      const double d = body_segment_distance(b, t.start, t.end);
+    for (std::size_t k = 0; k < def.targets.size(); ++k) {
+      const TargetDef& t = def.targets[k];
+      const double d = body_outline_distance(b, outlines[k]);
       if (d < 0.5 * h)
         throw InputError(
             b.where, key_of(b),
@@ -706,14 +853,15 @@ void check_bodies(const CaseDef& def) {
   }
 }
 
-Box auto_domain(const CaseDef& def) {
+Box auto_domain(const CaseDef& def, const std::vector<Outline>& outlines) {
   Box box = body_box(def.bodies.front());
   auto grow = [&](Vec2 p) {
     box.lo = {std::min(box.lo.x, p.x), std::min(box.lo.y, p.y)};
     box.hi = {std::max(box.hi.x, p.x), std::max(box.hi.y, p.y)};
   };
   for (const BodyDef& b : def.bodies) grow(body_box(b).lo), grow(body_box(b).hi);
-  for (const TargetDef& t : def.targets) grow(t.start), grow(t.end);
+  for (const Outline& o : outlines)
+    for (const Vec2 p : o.points) grow(p);
   const double margin = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
   return {box.lo - Vec2{margin, margin}, box.hi + Vec2{margin, margin}};
 }
@@ -777,9 +925,10 @@ CaseDef read_case_string(const std::string& text, const std::string& source,
 
 CaseDef resolve_case(CaseDef def) {
   const SourceLocation file{def.source, 0};
-  check_bodies(def);
+  const std::vector<Outline> outlines = outlines_of(def);
+  check_bodies(def, outlines);
   if (def.domain_auto) {
-    def.fluid.domain = auto_domain(def);
+    def.fluid.domain = auto_domain(def, outlines);
     def.domain_auto = false;
   }
   for (const BodyDef& b : def.bodies) {
@@ -796,7 +945,8 @@ CaseDef resolve_case(CaseDef def) {
       throw InputError(p.where, "probe." + p.name + ".target",
                        fmt::format("names no target: '{}'", p.target),
                        "Set target to the name of a [[target]]");
-    const double d = distance_to_segment(p.at, t->start, t->end);
+    const double d = point_outline_distance(
+        p.at, outlines[static_cast<std::size_t>(t - def.targets.begin())]);
     if (d > 2.0 * def.fluid.spacing)
       throw InputError(p.where, "probe." + p.name + ".at",
                        fmt::format("is {:.4g} m from target '{}', farther than 2 spacings ({} m)",
@@ -833,7 +983,7 @@ CaseDef resolve_case(CaseDef def) {
       if (speed == 0.0) continue;
       const Vec2 d = (1.0 / speed) * b.velocity;
       const double extent = body_extent(b, d);
-      end = std::max(end, (gap_to_targets(b, def.targets) + 1.2 * extent) / speed);
+      end = std::max(end, (gap_to_targets(b, outlines) + 1.2 * extent) / speed);
     }
     def.time.end = end;
   }
@@ -898,8 +1048,19 @@ std::string to_toml(const CaseDef& def) {
     s += "\n[[target]]\n";
     line("name", quoted(t.name));
     line("type", quoted(t.type));
-    line("start", vec(t.start), "m");
-    line("end", vec(t.end), "m");
+    if (t.type == "rigid_plate") {
+      line("start", vec(t.start), "m");
+      line("end", vec(t.end), "m");
+    } else {
+      auto points = [](const std::vector<Vec2>& ps) {
+        std::vector<std::string> v;
+        for (const Vec2 p : ps) v.push_back(vec(p));
+        return fmt::format("[{}]", fmt::join(v, ", "));
+      };
+      line("nose", points(t.nose), "m, B-spline control points");
+      line("degree", fmt::format("{}", t.degree));
+      line("straight", points(t.straight), "m, nose end -> these -> nose start");
+    }
     if (t.node_spacing) line("node_spacing", num(*t.node_spacing), "m");
   }
   for (const ProbeDef& p : def.probes) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "cases/case_reader.hpp"
 #include "cases/scenario.hpp"
 #include "common/atomic_file.hpp"
+#include "postproc/fragment_tracker.hpp"
 #include "postproc/history.hpp"
 #include "postproc/profile.hpp"
 #include "postproc/vtk_output.hpp"
@@ -149,7 +151,8 @@ class RunOutput {
                                 y, p);
   }
 
-  /// Fragment statistics of the current state: t,id,particles,area,cx,cy,vx,vy.
+  /// Fragment statistics of the current state: t,id,particles,area,cx,cy,vx,vy, with ids that
+  /// stay stable over time (FragmentTracker).
   void append_fragments() {
     const auto& fluid = sim_.fluid();
     const auto& P = fluid.particles();
@@ -173,8 +176,11 @@ class RunOutput {
       const double A = fluid::signed_area(a.x, a.y, b.x, b.y, c.x, c.y);
       area[f] += A, cx[f] += A * (a.x + b.x + c.x) / 3.0, cy[f] += A * (a.y + b.y + c.y) / 3.0;
     }
+    std::vector<int> fragment(P.size(), -1);
+    std::copy_n(mesh.fragment.begin(), std::min(P.size(), mesh.fragment.size()), fragment.begin());
+    const std::vector<int> stable = tracker_.update(P.id, fragment, mesh.fragment_count);
     for (std::size_t f = 0; f < nf; ++f)
-      fragments_ += fmt::format("{},{},{},{},{},{},{},{}\n", sim_.time(), f, count[f], area[f],
+      fragments_ += fmt::format("{},{},{},{},{},{},{},{}\n", sim_.time(), stable[f], count[f], area[f],
                                 area[f] > 0 ? cx[f] / area[f] : 0.0, area[f] > 0 ? cy[f] / area[f] : 0.0,
                                 count[f] > 0 ? vx[f] / count[f] : 0.0, count[f] > 0 ? vy[f] / count[f] : 0.0);
     write_file_atomically(dir_ / "fragments.csv", "t,id,particles,area,cx,cy,vx,vy\n" + fragments_);
@@ -187,6 +193,7 @@ class RunOutput {
   postproc::PvdSeries fluid_series_, target_series_;
   std::vector<ResolvedProbe> probes_;
   std::string fragments_;
+  postproc::FragmentTracker tracker_;
   int frames_ = 0;
 };
 

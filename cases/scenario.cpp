@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fluid/mesh.hpp"
+#include "structure/rigid_leading_edge.hpp"
 #include "structure/rigid_plate.hpp"
 
 namespace gannet::cases {
@@ -232,6 +233,16 @@ std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
   }
   std::vector<std::unique_ptr<structure::Target>> targets;
   for (const auto& t : def.targets) {
+    if (t.type == "rigid_leading_edge") {
+      structure::RigidLeadingEdgeDef edge;
+      edge.name = t.name;
+      edge.nose_control_points = t.nose;
+      edge.degree = t.degree;
+      edge.straight_points = t.straight;
+      edge.node_spacing = t.node_spacing.value_or(h);
+      targets.push_back(std::make_unique<structure::RigidLeadingEdge>(edge));
+      continue;
+    }
     if (t.type != "rigid_plate") throw std::invalid_argument("build_simulation: unknown target " + t.type);
     structure::RigidPlateDef plate;
     plate.name = t.name;

@@ -180,7 +180,13 @@ FluidSolver::FluidSolver(const FluidDef& def, Particles particles)
     : def_(def), solver_(make_linear_solver(def.linear_solver)) {
   GANNET_ASSERT(check(def).empty());
   state_.particles = std::move(particles);
-  state_.particles.flags.resize(state_.particles.size(), 0);
+  Particles& P = state_.particles;
+  P.flags.resize(P.size(), 0);
+  if (P.id.size() != P.size()) {
+    P.id.resize(P.size());
+    std::iota(P.id.begin(), P.id.end(), std::uint64_t{0});
+    P.next_id = P.size();
+  }
   state_.mesh.particle_count = state_.particles.size();
 }
 

@@ -21,12 +21,15 @@ struct Particles {
   std::vector<double> vx, vy;  ///< velocities, m/s
   std::vector<double> p;       ///< pressure, Pa
   std::vector<std::uint8_t> flags;  ///< ParticleFlag bits
+  std::vector<std::uint64_t> id;    ///< persistent identity: never reused, kept through reordering
+  std::uint64_t next_id = 0;        ///< the id the next appended particle gets
 
   std::size_t size() const { return x.size(); }
   /// Appends one particle at (px, py), m, with velocity (pvx, pvy), m/s, and pressure pp, Pa.
   void push_back(double px, double py, double pvx, double pvy, double pp = 0.0) {
     x.push_back(px), y.push_back(py), vx.push_back(pvx), vy.push_back(pvy), p.push_back(pp);
     flags.push_back(0);
+    id.push_back(next_id++);
   }
   /// Keeps the particles for which keep[i] is true, in order.
   void compact(const std::vector<char>& keep);
