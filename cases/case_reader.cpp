@@ -662,13 +662,7 @@ class Reader {
                           t.degree + 1, nose_example));
     t.straight = points(s, "straight", 0, "m", "[[0.0, -0.300]]");
     try {
-      structure::RigidLeadingEdgeDef e;
-      e.name = t.name;
-      e.nose_control_points = t.nose;
-      e.degree = t.degree;
-      e.straight_points = t.straight;
-      e.node_spacing = t.node_spacing.value_or(def.fluid.spacing);
-      const structure::RigidLeadingEdge edge(e);
+      const structure::RigidLeadingEdge edge(leading_edge_def(t, def.fluid.spacing));
     } catch (const std::invalid_argument& error) {
       const std::string what = error.what();
       const bool spacing = what.find("': node_spacing") != std::string::npos;
@@ -760,13 +754,7 @@ struct Outline {
 /// @pre t was read (and so checked) by the Reader; h is the fluid spacing, m.
 Outline outline_of(const TargetDef& t, double h) {
   if (t.type == "rigid_plate") return {{t.start, t.end}, false};
-  structure::RigidLeadingEdgeDef e;
-  e.name = t.name;
-  e.nose_control_points = t.nose;
-  e.degree = t.degree;
-  e.straight_points = t.straight;
-  e.node_spacing = t.node_spacing.value_or(h);
-  const structure::WallGeometry w = structure::RigidLeadingEdge(e).wall();
+  const structure::WallGeometry w = structure::RigidLeadingEdge(leading_edge_def(t, h)).wall();
   Outline o;
   o.closed = w.closed;
   for (std::size_t i = 0; i < w.x.size(); ++i) o.points.push_back({w.x[i], w.y[i]});

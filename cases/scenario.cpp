@@ -224,6 +224,16 @@ double alpha_shape_area(const fluid::Particles& particles, double h) {
   return area;
 }
 
+structure::RigidLeadingEdgeDef leading_edge_def(const TargetDef& t, double h) {
+  structure::RigidLeadingEdgeDef e;
+  e.name = t.name;
+  e.nose_control_points = t.nose;
+  e.degree = t.degree;
+  e.straight_points = t.straight;
+  e.node_spacing = t.node_spacing.value_or(h);
+  return e;
+}
+
 std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
   const double h = def.fluid.spacing;
   fluid::Particles particles;
@@ -234,13 +244,7 @@ std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
   std::vector<std::unique_ptr<structure::Target>> targets;
   for (const auto& t : def.targets) {
     if (t.type == "rigid_leading_edge") {
-      structure::RigidLeadingEdgeDef edge;
-      edge.name = t.name;
-      edge.nose_control_points = t.nose;
-      edge.degree = t.degree;
-      edge.straight_points = t.straight;
-      edge.node_spacing = t.node_spacing.value_or(h);
-      targets.push_back(std::make_unique<structure::RigidLeadingEdge>(edge));
+      targets.push_back(std::make_unique<structure::RigidLeadingEdge>(leading_edge_def(t, h)));
       continue;
     }
     if (t.type != "rigid_plate") throw std::invalid_argument("build_simulation: unknown target " + t.type);

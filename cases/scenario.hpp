@@ -8,6 +8,7 @@
 #include "common/vec2.hpp"
 #include "coupling/simulation.hpp"
 #include "fluid/particles.hpp"
+#include "structure/rigid_leading_edge.hpp"
 
 namespace gannet::cases {
 
@@ -35,6 +36,10 @@ double body_extent(const BodyDef& body, Vec2 u);
 double body_segment_distance(const BodyDef& body, Vec2 a, Vec2 b);
 /// Whether p lies in the body's shape grown by tol, m.
 bool body_contains(const BodyDef& body, Vec2 p, double tol = 0.0);
+
+/// The structure's definition of a rigid_leading_edge target; h is the fluid spacing, m, the
+/// default node spacing.
+structure::RigidLeadingEdgeDef leading_edge_def(const TargetDef& t, double h);
 
 /// Builds the simulation of a resolved case. @pre def was resolved by resolve_case().
 std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def);

@@ -431,6 +431,13 @@ void expect_same(const CaseDef& a, const CaseDef& b) {
     EXPECT_TRUE(same_vec(a.targets[i].start, b.targets[i].start));
     EXPECT_TRUE(same_vec(a.targets[i].end, b.targets[i].end));
     EXPECT_EQ(a.targets[i].node_spacing, b.targets[i].node_spacing);
+    EXPECT_EQ(a.targets[i].degree, b.targets[i].degree);
+    ASSERT_EQ(a.targets[i].nose.size(), b.targets[i].nose.size());
+    for (std::size_t k = 0; k < a.targets[i].nose.size(); ++k)
+      EXPECT_TRUE(same_vec(a.targets[i].nose[k], b.targets[i].nose[k]));
+    ASSERT_EQ(a.targets[i].straight.size(), b.targets[i].straight.size());
+    for (std::size_t k = 0; k < a.targets[i].straight.size(); ++k)
+      EXPECT_TRUE(same_vec(a.targets[i].straight[k], b.targets[i].straight[k]));
   }
   ASSERT_EQ(a.probes.size(), b.probes.size());
   for (std::size_t i = 0; i < a.probes.size(); ++i) {
@@ -460,6 +467,157 @@ TEST_F(CaseReader, ToTomlRoundTripsExactly) {
     expect_same(read_case_string(text, "<to_toml>", {}), *def);
   }
   EXPECT_EQ(raw.name, "a \"quoted\" name\twith a tab");
+}
+
+TEST_F(CaseReader, ToTomlRoundTripsLeadingEdge) {
+  // The rigid_leading_edge keys (nose, degree, straight, node_spacing) read back exactly.
+  const CaseDef raw =
+      read_case_file(fs::path(GANNET_SOURCE_DIR) / "cases" / "bird_leading_edge.toml",
+                     {"target.edge.nose=[[-0.04000000000000001, -0.1], [1e-20, 0.1], [0.04, -0.1]]",
+                      "target.edge.node_spacing=7e-3"});
+  const CaseDef resolved = resolve_case(raw);
+  for (const CaseDef* def : {&raw, &resolved}) {
+    const std::string text = to_toml(*def);
+    SCOPED_TRACE(text);
+    EXPECT_TRUE(contains(text, "type = \"rigid_leading_edge\""));
+    EXPECT_TRUE(contains(text, "degree = 2"));
+    expect_same(read_case_string(text, "<to_toml>", {}), *def);
+  }
+}
+
+// A leading-edge case; the bad ones below replace one of its lines.
+const char* const kEdge = R"(# line 1
+[fluid]
+spacing = 6.0e-3
+
+[[body]]
+name = "bird"
+shape = "bird_hemi"
+tip = [0.0, 0.015]
+radius = 0.06
+length = 0.18
+velocity = [0.0, -100.0]
+
+[[target]]
+name = "edge"
+type = "rigid_leading_edge"
+nose = [[-0.040, -0.100], [0.0, 0.100], [0.040, -0.100]]
+degree = 2
+straight = [[0.0, -0.300]]
+
+[[probe]]
+name = "apex"
+target = "edge"
+at = [0.0, 0.0]
+)";
+constexpr int kEdgeTipLine = 8, kEdgeTargetLine = 13, kEdgeNoseLine = 16, kEdgeDegreeLine = 17,
+              kEdgeStraightLine = 18, kEdgeAtLine = 23, kEdgeProbeLine = 20;
+
+std::string edge_with_line(int n, const std::string& text) {
+  std::istringstream in(kEdge);
+  std::string out, line;
+  for (int i = 1; std::getline(in, line); ++i) out += (i == n ? text : line) + "\n";
+  return out;
+}
+
+TEST_F(CaseReader, LeadingEdgeCaseReadsAndResolves) {
+  // cases/bird_leading_edge.toml: the pseudo leading edge of REFERENCE.md, in m; dt = h/(3 u0)
+  // with h = 6 mm, u0 = 100 m/s; the explicit end 4 ms. Tolerance: round-off, 1e-12.
+  const CaseDef def = resolve_case(
+      read_case_file(fs::path(GANNET_SOURCE_DIR) / "cases" / "bird_leading_edge.toml", {}));
+  ASSERT_EQ(def.targets.size(), 1u);
+  const TargetDef& t = def.targets[0];
+  EXPECT_EQ(t.name, "edge");
+  EXPECT_EQ(t.type, "rigid_leading_edge");
+  EXPECT_EQ(t.degree, 2);
+  ASSERT_EQ(t.nose.size(), 3u);
+  EXPECT_EQ(t.nose[0].x, -0.040);
+  EXPECT_EQ(t.nose[1].y, 0.100);
+  EXPECT_EQ(t.nose[2].x, 0.040);
+  ASSERT_EQ(t.straight.size(), 1u);
+  EXPECT_EQ(t.straight[0].y, -0.300);
+  EXPECT_EQ(*t.node_spacing, 6.0e-3);
+  EXPECT_LT(rel_diff(*def.time.dt, 6.0e-3 / 300.0), 1e-12);
+  EXPECT_EQ(*def.time.end, 0.004);
+  // The auto domain holds the whole outline, down to D = (0, -0.3) m.
+  EXPECT_LT(def.fluid.domain.lo.y, -0.3);
+  ASSERT_EQ(def.probes.size(), 1u);
+  EXPECT_EQ(def.probes[0].target, "edge");
+  // The off-axis variant resolves too, with its bird 20 mm sideways.
+  const CaseDef offset = resolve_case(read_case_file(
+      fs::path(GANNET_SOURCE_DIR) / "cases" / "bird_leading_edge_offset.toml", {}));
+  EXPECT_EQ(offset.bodies[0].tip.x, 0.02);
+}
+
+TEST_F(CaseReader, LeadingEdgeAutoEndUsesTheOutline) {
+  // end = "auto": (gap + 1.2 L)/u0, the gap 15 mm from the tip to the apex (the outline's
+  // nearest node, the apex being a wall node). Tolerance: 1e-9 relative.
+  const CaseDef def = resolve_case(read_case_string(kEdge, "<edge>", {}));
+  EXPECT_LT(rel_diff(*def.time.end, (0.015 + 1.2 * 0.18) / 100.0), 1e-9);
+}
+
+TEST_F(CaseReader, LeadingEdgeTwoPointNoseIsAnError) {
+  // A quadratic B-spline needs 3 control points.
+  const std::string m =
+      error_of(edge_with_line(kEdgeNoseLine, "nose = [[-0.040, -0.100], [0.040, -0.100]]"));
+  expect_located(m, kEdgeNoseLine, "target.edge.nose");
+  EXPECT_TRUE(contains(m, "degree + 1 = 3"));
+}
+
+TEST_F(CaseReader, LeadingEdgeBadPointIsAnError) {
+  // Each point is a 2-array of numbers; the error points at the offending point.
+  const std::string m =
+      error_of(edge_with_line(kEdgeStraightLine, "straight = [[0.0, -0.300, 1.0]]"));
+  expect_located(m, kEdgeStraightLine, "target.edge.straight");
+  EXPECT_TRUE(contains(m, "point 1 must be an array of 2 numbers"));
+  const std::string n = error_of(edge_with_line(kEdgeNoseLine, "nose = [[-0.04, -0.1], \"B\", [0.04, -0.1]]"));
+  expect_located(n, kEdgeNoseLine, "target.edge.nose");
+}
+
+TEST_F(CaseReader, LeadingEdgeDegreeZeroIsAnError) {
+  const std::string m = error_of(edge_with_line(kEdgeDegreeLine, "degree = 0"));
+  expect_located(m, kEdgeDegreeLine, "target.edge.degree");
+}
+
+TEST_F(CaseReader, LeadingEdgeWithoutApexIsAnError) {
+  // A straight nose has no point with a horizontal tangent: the constructor's
+  // std::invalid_argument becomes an InputError at the target's table.
+  const std::string m = error_of(
+      edge_with_line(kEdgeNoseLine, "nose = [[-0.040, -0.100], [0.0, -0.050], [0.040, 0.0]]"));
+  expect_located(m, kEdgeTargetLine, "target.edge.nose");
+  EXPECT_TRUE(contains(m, "no apex"));
+}
+
+TEST_F(CaseReader, LeadingEdgeTinyNodeSpacingIsAnError) {
+  // Below 2 b2_linearSlop at Box2D's scale: an InputError at the target's table.
+  const std::string m =
+      error_of(edge_with_line(kEdgeStraightLine, "straight = [[0.0, -0.300]]\nnode_spacing = 1e-9"));
+  expect_located(m, kEdgeTargetLine, "target.edge.node_spacing");
+}
+
+TEST_F(CaseReader, LeadingEdgeKeysOfAPlateAreAnError) {
+  const std::string m = error_of(edge_with_line(kEdgeDegreeLine, "start = [0.0, 0.0]"));
+  expect_located(m, kEdgeDegreeLine, "target.edge.start");
+}
+
+TEST_F(CaseReader, LeadingEdgeProbeFarFromOutlineIsAnError) {
+  // 30 mm off the apex: farther than 2 spacings (12 mm) from every wall segment.
+  const std::string m = error_of(edge_with_line(kEdgeAtLine, "at = [0.0, 0.030]"));
+  expect_located(m, kEdgeProbeLine, "probe.apex.at");
+  // On the flank, 1 mm off it: accepted.
+  EXPECT_NO_THROW(resolve_case(read_case_string(edge_with_line(kEdgeAtLine, "at = [0.02, -0.024]"),
+                                                "<edge>", {})));
+}
+
+TEST_F(CaseReader, BodyOverlappingLeadingEdgeIsAnError) {
+  // The tip 2 mm below the apex: the bird crosses the outline.
+  const std::string m = error_of(edge_with_line(kEdgeTipLine, "tip = [0.0, -0.002]"));
+  expect_located(m, 5, "body.bird");
+  EXPECT_TRUE(contains(m, "overlaps target 'edge'"));
+  // Wholly inside the outline: also an overlap.
+  const std::string n = error_of(
+      kEdge, {"body.bird.tip=[0.0, -0.100]", "body.bird.radius=0.006", "body.bird.length=0.018"});
+  EXPECT_TRUE(contains(n, "overlaps target 'edge'"));
 }
 
 TEST_F(CaseReader, ResolveIsIdempotent) {
