@@ -23,6 +23,11 @@ double seconds_since(Clock::time_point t0) {
 /// Steps between two Hilbert reorderings of the particle arrays.
 constexpr long kReorderInterval = 10;
 
+/// Iterative refinement with a previous factorization: the relative residual it must reach, and
+/// the most refinement steps before a fresh factorization is made.
+constexpr double kRefinementTolerance = 1e-12;
+constexpr int kRefinementSteps = 4;
+
 /// The unknowns of one node. Velocity dofs live in the node's frame: (x, y), or (t, n) on a
 /// free-slip wall. A dof index of -1 means the value is imposed.
 struct NodeDofs {
@@ -423,18 +428,38 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     stats.seconds_assemble += seconds_since(clock);
 
     clock = Clock::now();
+    // Later Picard iterations change the matrix only through the geometry, by dt/2 times the
+    // change of velocity: the last factorization, with iterative refinement against the new
+    // matrix, solves them; a fresh factorization is made when refinement stalls.
     if (k == 0 && !solver_->analyze(A))
       throw NumericalError(fmt::format("the {} analysis of the system failed", solver_->name()));
-    if (!solver_->factorize(A))
-      throw NumericalError(fmt::format("{} could not factorize the system ({} unknowns): singular",
-                                       solver_->name(), ndof));
-    if (!solver_->solve(rhs, sol) || !sol.allFinite()) {
+    bool solved = false;
+    if (k > 0) {
+      const double target = kRefinementTolerance * rhs.norm();
+      Eigen::VectorXd x = sol, dx(ndof);
+      for (int r = 0; r < kRefinementSteps && !solved; ++r) {
+        const Eigen::VectorXd residual = rhs - A * x;
+        if (!residual.allFinite()) break;
+        if (residual.norm() <= target) solved = true;
+        else if (solver_->solve(residual, dx)) x += dx;
+        else break;
+      }
+      if (solved) sol = x;
+    }
+    if (!solved) {
+      if (!solver_->factorize(A))
+        throw NumericalError(fmt::format("{} could not factorize the system ({} unknowns): singular",
+                                         solver_->name(), ndof));
+      ++stats.factorizations;
+      if (!solver_->solve(rhs, sol)) throw NumericalError(fmt::format("{} failed to solve the system", solver_->name()));
+    }
+    if (!sol.allFinite()) {
       for (std::size_t n = 0; n < nn; ++n)
         for (int dof : {dofs[n].u[0], dofs[n].u[1], dofs[n].p})
           if (dof >= 0 && !std::isfinite(sol[dof]))
             throw NumericalError(fmt::format("a non-finite value in the solution near {}",
                                              where(nx[n], ny[n])));
-      throw NumericalError(fmt::format("{} failed to solve the system", solver_->name()));
+      throw NumericalError(fmt::format("{} gave a non-finite solution", solver_->name()));
     }
     stats.seconds_solve += seconds_since(clock);
 

@@ -25,6 +25,7 @@ struct StepStats {
   int added = 0;                  ///< particles added in too-large elements
   int removed = 0;                ///< particles removed: too close or out of the domain box
   int wall_corrections = 0;       ///< particles removed at the wall (kWallClearance), of `removed`
+  int factorizations = 0;         ///< numerical factorizations (the others reuse one, refined)
   std::size_t dofs = 0;           ///< unknowns of the monolithic system
   double area_remeshed = 0.0;     ///< domain area after remeshing at t^n, m^2
   double area_moved = 0.0;        ///< domain area of the same mesh at t^{n+1}, m^2
