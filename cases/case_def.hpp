@@ -73,6 +73,7 @@ struct CouplingDef {
 
 struct CaseDef {
   std::string name = "case";   ///< [case] name
+  std::string description;     ///< [case] description, for people
   std::string source;          ///< the case file's path, or "<default>"
   fluid::FluidDef fluid;       ///< [fluid] and [solver]
   bool scaling_velocity_auto = true;  ///< [fluid] scaling_velocity = "auto": the impact speed

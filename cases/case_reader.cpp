@@ -469,7 +469,7 @@ class Reader {
     def.name = text(s, "name", default_name);
     if (def.name.empty())
       fail_at(s, "name", "must not be empty", "Give the case a name, e.g. name = \"jet_plate\"");
-    text(s, "description", "");  // for people: checked, not kept
+    def.description = text(s, "description", "");
   }
 
   void read_fluid(const Scope& s, CaseDef& def) const {
@@ -988,6 +988,7 @@ std::string to_toml(const CaseDef& def) {
   };
   s += "\n[case]\n";
   line("name", quoted(def.name));
+  if (!def.description.empty()) line("description", quoted(def.description));
   s += "\n[fluid]\n";
   line("density", num(f.density), "kg/m^3");
   line("viscosity", num(f.viscosity), "Pa s");

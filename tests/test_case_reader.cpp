@@ -391,6 +391,7 @@ TEST_F(CaseReader, NameDefaultsToFileStem) {
 void expect_same(const CaseDef& a, const CaseDef& b) {
   auto same_vec = [](Vec2 u, Vec2 v) { return u.x == v.x && u.y == v.y; };
   EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.description, b.description);
   const fluid::FluidDef &f = a.fluid, &g = b.fluid;
   EXPECT_EQ(f.density, g.density);
   EXPECT_EQ(f.viscosity, g.viscosity);
@@ -467,6 +468,7 @@ TEST_F(CaseReader, ToTomlRoundTripsExactly) {
     expect_same(read_case_string(text, "<to_toml>", {}), *def);
   }
   EXPECT_EQ(raw.name, "a \"quoted\" name\twith a tab");
+  EXPECT_FALSE(raw.description.empty());  // the default case's description survives the trip
 }
 
 TEST_F(CaseReader, ToTomlRoundTripsLeadingEdge) {
