@@ -20,7 +20,7 @@ namespace {
 
 using namespace gannet;
 
-constexpr const char* kVersion = "0.1.0";  // keep equal to project(VERSION) in CMakeLists.txt
+constexpr const char* kVersion = GANNET_VERSION;  // project(VERSION) in CMakeLists.txt
 
 // ---------------------------------------------------------------------------------------------
 // gannet run [CASE.toml] [--set PATH=VALUE]... [--out DIR]
