@@ -232,7 +232,6 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   stats.added += added, stats.removed += removed;
   if (added > 0 || removed > 0)
     mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, &previous);
-  stats.area_remeshed = mesh_area(mesh, P.x, P.y, old_walls.x, old_walls.y);
   stats.seconds_remesh = seconds_since(clock);
 
   // Unknowns: wall nodes take the wall velocity, free-surface particles p = 0.
@@ -543,7 +542,6 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     if (mesh.is_wall(t[0]) || mesh.is_wall(t[1]) || mesh.is_wall(t[2]))
       for (int n : t)
         if (!mesh.is_wall(n)) P.flags[n] |= kContact;
-  stats.area_moved = mesh_area(mesh, P.x, P.y, walls.x, walls.y);
   next.mesh = std::move(mesh);
   next.walls = walls;
   ++next.steps;

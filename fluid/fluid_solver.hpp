@@ -27,8 +27,6 @@ struct StepStats {
   int wall_corrections = 0;       ///< particles removed at the wall (kWallClearance), of `removed`
   int factorizations = 0;         ///< numerical factorizations (the others reuse one, refined)
   std::size_t dofs = 0;           ///< unknowns of the monolithic system
-  double area_remeshed = 0.0;     ///< domain area after remeshing at t^n, m^2
-  double area_moved = 0.0;        ///< domain area of the same mesh at t^{n+1}, m^2
   double seconds_remesh = 0.0;    ///< wall time of remeshing and particle quality, s
   double seconds_assemble = 0.0;  ///< wall time of assembly, s
   double seconds_solve = 0.0;     ///< wall time of factorizations and solves, s

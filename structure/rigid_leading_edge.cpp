@@ -76,7 +76,8 @@ struct RigidLeadingEdge::Box2D {
 };
 
 RigidLeadingEdge::RigidLeadingEdge(const RigidLeadingEdgeDef& def)
-    : def_(def), nose_(def.nose_control_points, def.degree), box2d_(std::make_unique<Box2D>()) {
+    : FixedTarget(def.name), def_(def), nose_(def.nose_control_points, def.degree),
+      box2d_(std::make_unique<Box2D>()) {
   const double spacing = def.node_spacing;
   if (!(spacing > 0.0) || !std::isfinite(spacing))
     throw std::invalid_argument("RigidLeadingEdge '" + def.name + "': node_spacing must be a finite number > 0 m, not " +
@@ -152,18 +153,11 @@ RigidLeadingEdge::RigidLeadingEdge(const RigidLeadingEdgeDef& def)
 RigidLeadingEdge::~RigidLeadingEdge() = default;
 
 void RigidLeadingEdge::set_loads(const std::vector<double>& fx, const std::vector<double>& fy) {
-  if (fx.size() != wall_.x.size() || fy.size() != wall_.x.size())
-    throw std::invalid_argument("RigidLeadingEdge::set_loads: one load per wall node");
-  force_ = {0.0, 0.0};
+  FixedTarget::set_loads(fx, fy);
   moment_ = 0.0;
-  for (std::size_t i = 0; i < fx.size(); ++i) {
-    const Vec2 f{fx[i], fy[i]};
-    force_ = force_ + f;
-    moment_ += cross(Vec2{wall_.x[i], wall_.y[i]} - apex_, f);
-  }
+  for (std::size_t i = 0; i < fx.size(); ++i)
+    moment_ += cross(Vec2{wall_.x[i], wall_.y[i]} - apex_, Vec2{fx[i], fy[i]});
 }
-
-std::vector<Reported> RigidLeadingEdge::report() const { return {{"fx", force_.x}, {"fy", force_.y}}; }
 
 Vec2 RigidLeadingEdge::outward_normal(std::size_t i) const {
   const std::size_t j = (i + 1) % wall_.x.size();

@@ -8,7 +8,7 @@
 
 #include "common/vec2.hpp"
 #include "structure/bspline.hpp"
-#include "structure/target.hpp"
+#include "structure/fixed_target.hpp"
 
 namespace gannet::structure {
 
@@ -20,22 +20,15 @@ struct RigidLeadingEdgeDef {
   double node_spacing = 0.0;              ///< target wall-node spacing along the arc, m (> 2 b2_linearSlop in Box2D units)
 };
 
-class RigidLeadingEdge final : public Target {
+class RigidLeadingEdge final : public FixedTarget {
  public:
   /// @pre a valid B-spline nose with a horizontal tangent, node_spacing large enough for Box2D (else std::invalid_argument).
   explicit RigidLeadingEdge(const RigidLeadingEdgeDef& def);
   ~RigidLeadingEdge() override;
 
-  const std::string& name() const override { return def_.name; }
-  /// Wall nodes clockwise (the fluid, outside, on the left of each a -> b), closed, at rest; m, m/s.
-  WallGeometry wall() const override { return wall_; }
+  /// Its wall nodes run clockwise (the fluid, outside, on the left of each a -> b), closed.
   /// Sums the nodal forces, N/m, and their moment about the apex, N m/m.
   void set_loads(const std::vector<double>& fx, const std::vector<double>& fy) override;
-  void advance(double /*dt*/) override {}  // fixed: nothing moves
-  void save_state() override {}            // fixed: no state changes
-  void restore_state() override {}
-  /// {"fx", "fy"}: the total fluid force, N/m.
-  std::vector<Reported> report() const override;
 
   /// The nose's apex (its point with a horizontal tangent, highest if several), m; a wall node.
   Vec2 apex() const { return apex_; }
@@ -66,8 +59,6 @@ class RigidLeadingEdge final : public Target {
   BSpline nose_;
   double u_apex_ = 0.5;
   Vec2 apex_;
-  WallGeometry wall_;
-  Vec2 force_{0.0, 0.0};  ///< total fluid force, N/m
   double moment_ = 0.0;   ///< about the apex, N m/m
   std::unique_ptr<Box2D> box2d_;
 };

@@ -15,7 +15,8 @@ struct RigidPlate::Box2D {
   b2EdgeShape edge;
 };
 
-RigidPlate::RigidPlate(const RigidPlateDef& def) : def_(def), box2d_(std::make_unique<Box2D>()) {
+RigidPlate::RigidPlate(const RigidPlateDef& def)
+    : FixedTarget(def.name), def_(def), box2d_(std::make_unique<Box2D>()) {
   const Vec2 along = def.end - def.start;
   const double length = norm(along);
   if (!(length > 0.0) || !(def.node_spacing > 0.0))
@@ -40,15 +41,6 @@ RigidPlate::RigidPlate(const RigidPlateDef& def) : def_(def), box2d_(std::make_u
 }
 
 RigidPlate::~RigidPlate() = default;
-
-void RigidPlate::set_loads(const std::vector<double>& fx, const std::vector<double>& fy) {
-  if (fx.size() != wall_.x.size() || fy.size() != wall_.x.size())
-    throw std::invalid_argument("RigidPlate::set_loads: one load per wall node");
-  force_ = {0.0, 0.0};
-  for (std::size_t i = 0; i < fx.size(); ++i) force_ = force_ + Vec2{fx[i], fy[i]};
-}
-
-std::vector<Reported> RigidPlate::report() const { return {{"fx", force_.x}, {"fy", force_.y}}; }
 
 double RigidPlate::distance(Vec2 p) const {
   b2CircleShape point;

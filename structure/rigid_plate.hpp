@@ -5,7 +5,7 @@
 #include <string>
 
 #include "common/vec2.hpp"
-#include "structure/target.hpp"
+#include "structure/fixed_target.hpp"
 
 namespace gannet::structure {
 
@@ -16,19 +16,11 @@ struct RigidPlateDef {
   double node_spacing = 0.0;  ///< target wall-node spacing, m (> 0); a node sits at the centre
 };
 
-class RigidPlate final : public Target {
+class RigidPlate final : public FixedTarget {
  public:
   /// @pre start != end and node_spacing > 0.
   explicit RigidPlate(const RigidPlateDef& def);
   ~RigidPlate() override;
-
-  const std::string& name() const override { return def_.name; }
-  WallGeometry wall() const override { return wall_; }
-  void set_loads(const std::vector<double>& fx, const std::vector<double>& fy) override;
-  void advance(double /*dt*/) override {}  // fixed: nothing moves
-  void save_state() override {}            // fixed: no state changes
-  void restore_state() override {}
-  std::vector<Reported> report() const override;
 
   /// Distance from p to the plate, m, by Box2D's distance query on the plate's edge shape.
   double distance(Vec2 p) const;
@@ -36,8 +28,6 @@ class RigidPlate final : public Target {
  private:
   struct Box2D;
   RigidPlateDef def_;
-  WallGeometry wall_;
-  Vec2 force_{0.0, 0.0};  ///< total fluid force, N/m
   std::unique_ptr<Box2D> box2d_;
 };
 
