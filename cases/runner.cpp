@@ -43,15 +43,16 @@ class RunOutput {
   }
 
   /// Appends the history row of the current state; writes due line profiles.
-  void record(long step, double dt, int picard_iterations) {
+  void record(const coupling::StepReport& r) {
     const auto& fluid = sim_.fluid();
-    std::vector<double> row{static_cast<double>(step), sim_.time(), dt,
+    const double dt = r.dt;
+    std::vector<double> row{static_cast<double>(r.step), sim_.time(), dt,
                             static_cast<double>(fluid.particles().size()),
                             static_cast<double>(fluid.mesh().triangles.size()),
                             static_cast<double>(fluid.mesh().fragment_count), fluid.area(),
-                            fluid.kinetic_energy(), static_cast<double>(picard_iterations)};
+                            fluid.kinetic_energy(), static_cast<double>(r.fluid.picard_iterations)};
     for (const auto& t : sim_.targets())
-      for (const auto& r : t->report()) row.push_back(r.value);
+      for (const auto& rep : t->report()) row.push_back(rep.value);
     const auto& loads = fluid.wall_loads();
     for (auto& probe : probes_) {
       if (probe.def->type == "point") {
@@ -62,6 +63,8 @@ class RunOutput {
              sim_.time() >= probe.def->times[probe.next_time] - 0.5 * dt)
         write_profile(probe, probe.def->times[probe.next_time++]);
     }
+    row.push_back(static_cast<double>(r.penetrations));
+    penetrations_ += r.penetrations;
     history_.add_row(row);
   }
 
@@ -111,6 +114,9 @@ class RunOutput {
     ++frames_;
   }
 
+  /// Particles put back across a wall so far (penetration recovery).
+  std::size_t penetrations() const { return penetrations_; }
+
  private:
   std::vector<std::string> history_columns() const {
     std::vector<std::string> c{"step", "t", "dt", "particles", "elements", "fragments", "area",
@@ -119,6 +125,7 @@ class RunOutput {
       for (const auto& r : t->report()) c.push_back(t->name() + "." + r.key);
     for (const auto& p : def_.probes)
       if (p.type == "point") c.push_back(p.name + ".p");
+    c.push_back("penetrations");
     return c;
   }
 
@@ -195,6 +202,7 @@ class RunOutput {
   std::string fragments_;
   postproc::FragmentTracker tracker_;
   int frames_ = 0;
+  std::size_t penetrations_ = 0;  ///< particles put back across a wall, whole run
 };
 
 /// The progress line: steps, simulated time, time per step, ETA.
@@ -235,7 +243,7 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
   auto sim = build_simulation(def);
   sim->initialize();
   RunOutput output(def, *sim, out_dir);
-  output.record(0, 0.0, 0);
+  output.record(coupling::StepReport{});
   output.write_frame();
   const double interval = def.output.vtk_interval;
   double next_frame = interval;
@@ -243,7 +251,7 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
   try {
     while (sim->is_ongoing()) {
       const coupling::StepReport r = sim->advance();
-      output.record(r.step, r.dt, r.fluid.picard_iterations);
+      output.record(r);
       const bool last = !sim->is_ongoing();
       if (last || (interval > 0.0 && sim->time() >= next_frame - 0.5 * r.dt)) {
         output.write_frame();
@@ -259,8 +267,8 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
     return kExitNumerical;
   }
   sim->finalize();
-  std::fprintf(stderr, "gannet: %s done: %ld steps to t = %.6g s; results in %s\n", def.name.c_str(),
-               sim->steps(), sim->time(), out_dir.string().c_str());
+  std::fprintf(stderr, "gannet: %s done: %ld steps to t = %.6g s, %zu particles put back across a wall; results in %s\n",
+               def.name.c_str(), sim->steps(), sim->time(), output.penetrations(), out_dir.string().c_str());
   return kExitSuccess;
 }
 

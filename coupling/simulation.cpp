@@ -41,6 +41,18 @@ void Simulation::scatter_loads() {
   }
 }
 
+std::size_t Simulation::recover_penetration() {
+  // Every target puts back the particles that crossed its wall in the move just made, a
+  // quarter spacing off the wall: outside the fluid's own wall clearance, so they stay.
+  const double clearance = 2.5 * fluid::kWallClearance * fluid_.def().spacing;
+  return fluid_.recover_last_move([&](const std::vector<double>& x0, const std::vector<double>& y0,
+                                      std::vector<double>& x, std::vector<double>& y) {
+    std::size_t moved = 0;
+    for (const auto& t : targets_) moved += t->recover_penetration(x0, y0, x, y, clearance);
+    return moved;
+  });
+}
+
 void Simulation::initialize() {
   offsets_.assign(1, 0);
   for (const auto& t : targets_) offsets_.push_back(offsets_.back() + t->wall().x.size());
@@ -58,6 +70,7 @@ StepReport Simulation::advance() {
     try {
       StepReport report;
       report.fluid = fluid_.step(dt, gather_walls());
+      report.penetrations = recover_penetration();
       scatter_loads();
       for (auto& t : targets_) t->advance(dt);
       time_ += dt;

@@ -28,6 +28,7 @@ struct StepReport {
   double time = 0.0;      ///< time at the end of the step, s
   double dt = 0.0;        ///< the time step taken, s
   int retries = 0;        ///< halvings of dt this step needed
+  std::size_t penetrations = 0;  ///< particles put back on the fluid side of a wall
   fluid::StepStats fluid; ///< the fluid's statistics
 };
 
@@ -58,6 +59,7 @@ class Simulation {
  private:
   fluid::WallNodes gather_walls() const;
   void scatter_loads();
+  std::size_t recover_penetration();
 
   CouplingDef def_;
   fluid::FluidSolver fluid_;

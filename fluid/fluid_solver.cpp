@@ -526,6 +526,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     if (mesh.in_element[np + j]) loads.wet[j] = 1, loads.p[j] = pr[np + j];
 
   // Move (DESIGN step 6): x^{n+1} = x^n + dt v^{n+1}; free particles fly under gravity.
+  next.x_before = P.x, next.y_before = P.y;
   for (std::size_t i = 0; i < np; ++i) {
     if (mesh.in_element[i]) {
       P.vx[i] = ux[i], P.vy[i] = uy[i], P.p[i] = pr[i];

@@ -64,9 +64,21 @@ class FluidSolver {
   /// Momentum of the particles, with lumped nodal masses, kg m/s per metre.
   Vec2 momentum() const;
 
+  /// Penetration recovery (coupling/ asks the targets, DESIGN.md step 6): f(x0, y0, x, y) gets
+  /// every particle's position before (x0, y0) and after (x, y) the last move, m, in
+  /// particles() order, may correct x and y in place, and returns how many it moved. The mesh
+  /// is not rebuilt: the next step remeshes anyway. Returns f's count.
+  template <class F>
+  std::size_t recover_last_move(F&& f) {
+    Particles& P = state_.particles;
+    if (state_.x_before.size() != P.size()) return 0;  // no move yet
+    return f(state_.x_before, state_.y_before, P.x, P.y);
+  }
+
   /// Everything a step changes, for checkpoints of implicit coupling and for retries.
   struct State {
     Particles particles;
+    std::vector<double> x_before, y_before;  ///< positions before the last move, m
     Mesh mesh;
     WallNodes walls;  ///< walls as last seen (t^n for the next step)
     WallLoads loads;

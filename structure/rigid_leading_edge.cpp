@@ -234,4 +234,19 @@ Vec2 RigidLeadingEdge::push_out(Vec2 p, double clearance) const {
   return best.point + clearance * outward_normal(best.segment);
 }
 
+std::size_t RigidLeadingEdge::recover_penetration(const std::vector<double>& /*x0*/,
+                                                  const std::vector<double>& /*y0*/,
+                                                  std::vector<double>& x, std::vector<double>& y,
+                                                  double clearance) const {
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Vec2 p{x[i], y[i]};
+    if (!inside(p)) continue;
+    const Vec2 q = push_out(p, clearance);
+    x[i] = q.x, y[i] = q.y;
+    ++moved;
+  }
+  return moved;
+}
+
 }  // namespace gannet::structure

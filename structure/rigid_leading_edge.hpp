@@ -44,6 +44,11 @@ class RigidLeadingEdge final : public FixedTarget {
   bool inside(Vec2 p) const;
   /// p (m) moved to the outside of the wall, at clearance (m, >= 0) from the nearest segment along its outward normal.
   Vec2 push_out(Vec2 p, double clearance) const;
+  /// A point that ends the step inside the outline (or was there; the x0 are unused: a closed
+  /// outline has an inside) goes out by push_out().
+  std::size_t recover_penetration(const std::vector<double>& x0, const std::vector<double>& y0,
+                                  std::vector<double>& x, std::vector<double>& y,
+                                  double clearance) const override;
 
  private:
   struct Nearest {

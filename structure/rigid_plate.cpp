@@ -1,5 +1,6 @@
 #include "structure/rigid_plate.hpp"
 
+#include <box2d/b2_collision.h>
 #include <box2d/b2_distance.h>
 
 #include <cmath>
@@ -56,6 +57,32 @@ double RigidPlate::distance(Vec2 p) const {
   b2DistanceOutput output;
   b2Distance(&output, &cache, &input);
   return static_cast<double>(output.distance) / kBox2DUnitsPerMetre;
+}
+
+std::size_t RigidPlate::recover_penetration(const std::vector<double>& x0, const std::vector<double>& y0,
+                                            std::vector<double>& x, std::vector<double>& y,
+                                            double clearance) const {
+  const Vec2 a = def_.start, b = def_.end;
+  const Vec2 t = (1.0 / norm(b - a)) * (b - a);
+  const Vec2 left{-t.y, t.x};  // the fluid side's normal
+  const b2Transform& xf = box2d_->body->GetTransform();
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Vec2 p0{x0[i], y0[i]}, p1{x[i], y[i]};
+    const double s0 = dot(p0 - a, left), s1 = dot(p1 - a, left);
+    if ((s0 >= 0.0) == (s1 >= 0.0)) continue;  // same side: cannot have crossed (cheap reject)
+    b2RayCastInput in;
+    in.p1 = to_box2d(p0), in.p2 = to_box2d(p1), in.maxFraction = 1.0f;
+    b2RayCastOutput out;
+    if (!box2d_->edge.RayCast(&out, in, xf, 0)) continue;  // passed beside the plate's ends
+    // The crossing point in double (the ray's fraction is float), then `clearance` back.
+    const double f = s0 / (s0 - s1);
+    const Vec2 hit = p0 + f * (p1 - p0);
+    const Vec2 back = hit + (s0 >= 0.0 ? clearance : -clearance) * left;
+    x[i] = back.x, y[i] = back.y;
+    ++moved;
+  }
+  return moved;
 }
 
 }  // namespace gannet::structure

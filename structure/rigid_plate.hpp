@@ -24,6 +24,11 @@ class RigidPlate final : public FixedTarget {
 
   /// Distance from p to the plate, m, by Box2D's distance query on the plate's edge shape.
   double distance(Vec2 p) const;
+  /// A point whose path x0 -> x crosses the plate (Box2D's ray cast on the edge shape) goes
+  /// back to where it crossed, `clearance` off the plate on the side it came from.
+  std::size_t recover_penetration(const std::vector<double>& x0, const std::vector<double>& y0,
+                                  std::vector<double>& x, std::vector<double>& y,
+                                  double clearance) const override;
 
  private:
   struct Box2D;

@@ -3,6 +3,7 @@
 // methods, none with a silent default. The fluid never sees this: coupling/ turns a target's
 // wall into fluid::WallNodes and hands the loads back.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,13 @@ class Target {
   virtual WallGeometry wall() const = 0;
   /// The fluid's force on each wall node, in wall() order, N/m.
   virtual void set_loads(const std::vector<double>& fx, const std::vector<double>& fy) = 0;
+  /// Penetration recovery: puts fluid points that crossed the wall during the last fluid step
+  /// back on the fluid side, `clearance` (m) off the wall. (x0, y0) are the points at t^n and
+  /// (x, y) at t^{n+1}, corrected in place; the wall is the one of wall(). Returns how many
+  /// points were moved.
+  virtual std::size_t recover_penetration(const std::vector<double>& x0, const std::vector<double>& y0,
+                                          std::vector<double>& x, std::vector<double>& y,
+                                          double clearance) const = 0;
   /// Advances the target from t^n to t^n + dt, s, under the last loads.
   virtual void advance(double dt) = 0;
   /// Saves the state at t^n, for implicit coupling and retries.
