@@ -161,15 +161,21 @@ Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
     if (area <= 0.0) continue;
     const double ab = norm(b - a), bc = norm(c - b), ca = norm(a - c);
     const double radius = ab * bc * ca / (4.0 * area);
-    // The gap a new triangle bridges: from its particles to the wall next to its wall nodes, or,
-    // between fluid surfaces, its height over its longest edge.
+    // The gap a new triangle bridges: between fluid surfaces, its height over its longest edge;
+    // at a wall, the largest distance from one of its particles to the wall next to its wall
+    // nodes. So every particle of a new wall triangle has arrived at the wall: a triangle from
+    // a spreading front's upper particles to the dry wall node ahead of it would fill the
+    // wedge of air under the front's nose, and that area would be created from nothing.
     double gap = 2.0 * area / std::max({ab, bc, ca});
-    if (walls > 0) {
-      gap = std::numeric_limits<double>::infinity();
-      for (int w : v)
-        if (mesh.is_wall(w))
-          for (int p : v)
-            if (!mesh.is_wall(p)) gap = std::min(gap, wall_distance(p, w));
+    if (walls > 0) {  // every particle of it must be near the wall: no wedge ahead of a front
+      gap = 0.0;
+      for (int p : v) {
+        if (mesh.is_wall(p)) continue;
+        double near = std::numeric_limits<double>::infinity();
+        for (int w : v)
+          if (mesh.is_wall(w)) near = std::min(near, wall_distance(p, w));
+        gap = std::max(gap, near);
+      }
     }
     bool keep;
     if (old_domain.contains((1.0 / 3.0) * (a + b + c)))
