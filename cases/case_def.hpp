@@ -67,8 +67,15 @@ struct OutputDef {
   bool progress = true;        ///< print a progress line to stderr
 };
 
+/// [coupling]: how the fluid and the targets exchange data within a step.
 struct CouplingDef {
-  std::string scheme = "one_way";  ///< "one_way" (rigid fixed targets)
+  /// "one_way" (rigid fixed targets), "explicit" (one exchange per step, the wall predicted),
+  /// "implicit" (Gauss-Seidel iterations with Aitken relaxation) or "iqn_ils" (with IQN-ILS)
+  std::string scheme = "one_way";
+  double omega = 0.5;        ///< implicit, iqn_ils: relaxation of the first iteration, in (0, 1]
+  double tolerance = 1.0e-6; ///< implicit, iqn_ils: relative interface residual, in (0, 1)
+  int max_iterations = 20;   ///< implicit, iqn_ils: coupling iterations per step, >= 1
+  int reuse = 5;             ///< iqn_ils: past steps whose columns are reused, >= 0
 };
 
 struct CaseDef {

@@ -44,7 +44,7 @@ const std::vector<TableSchema>& schema() {
       {"solver", false, {"picard_tolerance", "picard_max_iterations", "linear_solver"}},
       {"time", false, {"dt", "end", "max_retries"}},
       {"domain", false, {"box"}},
-      {"coupling", false, {"scheme"}},
+      {"coupling", false, {"scheme", "omega", "tolerance", "max_iterations", "reuse"}},
       {"output", false, {"vtk_interval", "progress"}},
       {"body",
        true,
@@ -542,7 +542,11 @@ class Reader {
   }
 
   void read_coupling(const Scope& s, CouplingDef& c) const {
-    c.scheme = choice(s, "scheme", c.scheme, {"one_way"});
+    c.scheme = choice(s, "scheme", c.scheme, {"one_way", "explicit", "implicit", "iqn_ils"});
+    c.omega = number(s, "omega", c.omega, Range{0.0, 1.0, true, false}, "", "0.5");
+    c.tolerance = number(s, "tolerance", c.tolerance, kUnitOpen, "", "1.0e-6");
+    c.max_iterations = integer(s, "max_iterations", c.max_iterations, 1, "20");
+    c.reuse = integer(s, "reuse", c.reuse, 0, "5");
   }
 
   void read_output(const Scope& s, OutputDef& o) const {
@@ -1015,6 +1019,10 @@ std::string to_toml(const CaseDef& def) {
        "m");
   s += "\n[coupling]\n";
   line("scheme", quoted(def.coupling.scheme));
+  line("omega", num(def.coupling.omega), "implicit, iqn_ils: first relaxation");
+  line("tolerance", num(def.coupling.tolerance), "implicit, iqn_ils: relative interface residual");
+  line("max_iterations", fmt::format("{}", def.coupling.max_iterations), "implicit, iqn_ils");
+  line("reuse", fmt::format("{}", def.coupling.reuse), "iqn_ils: past steps reused");
   s += "\n[output]\n";
   line("vtk_interval", num(def.output.vtk_interval), "s");
   line("progress", def.output.progress ? "true" : "false");

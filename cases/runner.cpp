@@ -64,6 +64,8 @@ class RunOutput {
         write_profile(probe, probe.def->times[probe.next_time++]);
     }
     row.push_back(static_cast<double>(r.penetrations));
+    row.push_back(static_cast<double>(r.coupling_iterations));
+    row.push_back(r.coupling_residual);
     penetrations_ += r.penetrations;
     history_.add_row(row);
   }
@@ -126,6 +128,8 @@ class RunOutput {
     for (const auto& p : def_.probes)
       if (p.type == "point") c.push_back(p.name + ".p");
     c.push_back("penetrations");
+    c.push_back("coupling_iterations");
+    c.push_back("coupling_residual");
     return c;
   }
 
@@ -219,6 +223,12 @@ class Progress {
                  step, t, end_, 1e3 * wall / static_cast<double>(std::max(step, 1L)), eta,
                  tty_ && !last ? "" : "\n");
     std::fflush(stderr);
+    open_line_ = tty_ && !last;
+  }
+  /// Ends a progress line left open on a terminal, so that a message can follow.
+  void end_line() {
+    if (open_line_) std::fputc('\n', stderr);
+    open_line_ = false;
   }
 
  private:
@@ -227,6 +237,7 @@ class Progress {
   bool tty_;
   Clock::time_point start_ = Clock::now();
   double printed_ = -1e9;
+  bool open_line_ = false;  ///< a progress line without its newline is on the terminal
 };
 
 }  // namespace
@@ -252,6 +263,15 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
     while (sim->is_ongoing()) {
       const coupling::StepReport r = sim->advance();
       output.record(r);
+      if (!r.coupling_converged) {
+        progress.end_line();
+        std::fprintf(stderr,
+                     "gannet: warning: step %ld (t = %.6g s): the %s coupling did not converge in "
+                     "%d iterations (relative interface residual %.3g > tolerance %.3g); the "
+                     "step is kept. Raise [coupling] max_iterations or lower [time] dt\n",
+                     r.step, r.time, def.coupling.scheme.c_str(), r.coupling_iterations,
+                     r.coupling_residual, def.coupling.tolerance);
+      }
       const bool last = !sim->is_ongoing();
       if (last || (interval > 0.0 && sim->time() >= next_frame - 0.5 * r.dt)) {
         output.write_frame();

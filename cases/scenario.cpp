@@ -256,9 +256,17 @@ std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
     targets.push_back(std::make_unique<structure::RigidPlate>(plate));
   }
   coupling::CouplingDef coupling;
+  const auto scheme = coupling::scheme_from_name(def.coupling.scheme);
+  if (!scheme)
+    throw std::invalid_argument("build_simulation: unknown coupling scheme " + def.coupling.scheme);
+  coupling.scheme = *scheme;
   coupling.dt = def.time.dt.value();
   coupling.end_time = def.time.end.value();
   coupling.max_retries = def.time.max_retries;
+  coupling.omega = def.coupling.omega;
+  coupling.tolerance = def.coupling.tolerance;
+  coupling.max_iterations = def.coupling.max_iterations;
+  coupling.reuse = def.coupling.reuse;
   return std::make_unique<coupling::Simulation>(coupling, fluid::FluidSolver(def.fluid, std::move(particles)),
                                                 std::move(targets));
 }

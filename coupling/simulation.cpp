@@ -4,16 +4,64 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 #include "common/error.hpp"
+#include "coupling/aitken.hpp"
+#include "coupling/iqn_ils.hpp"
 
 namespace gannet::coupling {
+
+namespace {
+
+/// The floor of |H(x)| in the relative residual, per interface entry, multiple of h: a wall
+/// that moved less than a millionth of a spacing counts as still.
+constexpr double kResidualFloor = 1e-6;
+
+constexpr struct {
+  Scheme scheme;
+  std::string_view name;
+} kSchemeNames[] = {{Scheme::one_way, "one_way"},
+                    {Scheme::explicit_staggered, "explicit"},
+                    {Scheme::implicit_aitken, "implicit"},
+                    {Scheme::iqn_ils, "iqn_ils"}};
+
+bool is_implicit(Scheme s) {
+  return s == Scheme::implicit_aitken || s == Scheme::iqn_ils;
+}
+
+}  // namespace
+
+std::string_view scheme_name(Scheme scheme) {
+  for (const auto& s : kSchemeNames)
+    if (s.scheme == scheme) return s.name;
+  throw std::logic_error("scheme_name: unknown scheme");
+}
+
+std::optional<Scheme> scheme_from_name(std::string_view name) {
+  for (const auto& s : kSchemeNames)
+    if (s.name == name) return s.scheme;
+  return std::nullopt;
+}
 
 Simulation::Simulation(const CouplingDef& def, fluid::FluidSolver fluid,
                        std::vector<std::unique_ptr<structure::Target>> targets)
     : def_(def), fluid_(std::move(fluid)), targets_(std::move(targets)), dt_try_(def.dt) {
   GANNET_ASSERT(def.dt > 0.0 && def.end_time > 0.0);
+  if (def.scheme == Scheme::implicit_aitken) {
+    accelerator_ = std::make_unique<Aitken>(AitkenDef{def.omega});
+  } else if (def.scheme == Scheme::iqn_ils) {
+    IqnIlsDef q;
+    q.initial_omega = def.omega;
+    q.reuse = def.reuse;
+    accelerator_ = std::make_unique<IqnIls>(q);
+  }
+  GANNET_ASSERT(!is_implicit(def.scheme) ||
+                (def.tolerance > 0.0 && def.tolerance < 1.0 && def.max_iterations >= 1));
 }
+
+Simulation::~Simulation() = default;
 
 fluid::WallNodes Simulation::gather_walls() const {
   fluid::WallNodes w;
@@ -35,7 +83,8 @@ fluid::WallNodes Simulation::gather_walls() const {
 void Simulation::scatter_loads() {
   const fluid::WallLoads& loads = fluid_.wall_loads();
   for (std::size_t k = 0; k < targets_.size(); ++k) {
-    const auto b = static_cast<std::ptrdiff_t>(offsets_[k]), e = static_cast<std::ptrdiff_t>(offsets_[k + 1]);
+    const auto b = static_cast<std::ptrdiff_t>(offsets_[k]),
+               e = static_cast<std::ptrdiff_t>(offsets_[k + 1]);
     targets_[k]->set_loads({loads.fx.begin() + b, loads.fx.begin() + e},
                            {loads.fy.begin() + b, loads.fy.begin() + e});
   }
@@ -53,26 +102,125 @@ std::size_t Simulation::recover_penetration() {
   });
 }
 
+InterfaceVector Simulation::read_interface() const {
+  const std::size_t n = offsets_.back();
+  InterfaceVector out(4 * n);
+  for (std::size_t k = 0; k < targets_.size(); ++k) {
+    const structure::WallGeometry g = targets_[k]->wall();
+    const std::size_t first = offsets_[k], count = offsets_[k + 1] - first;
+    if (g.x.size() != count || g.y.size() != count || g.vx.size() != count || g.vy.size() != count)
+      throw std::logic_error(
+          fmt::format("target '{}' changed its number of wall nodes from {} to {}",
+                      targets_[k]->name(), count, g.x.size()));
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t j = first + i;
+      out[2 * j] = g.x[i] - wall_layout_.x[j];
+      out[2 * j + 1] = g.y[i] - wall_layout_.y[j];
+      out[2 * (n + j)] = def_.dt * g.vx[i];
+      out[2 * (n + j) + 1] = def_.dt * g.vy[i];
+      if (!std::isfinite(out[2 * j]) || !std::isfinite(out[2 * j + 1]) ||
+          !std::isfinite(out[2 * (n + j)]) || !std::isfinite(out[2 * (n + j) + 1]))
+        throw NumericalError(
+            fmt::format("target '{}' gave a non-finite position or velocity at its wall node {}",
+                        targets_[k]->name(), i));
+    }
+  }
+  return out;
+}
+
+InterfaceVector Simulation::predict_interface(double dt) const {
+  InterfaceVector x = read_interface();
+  const std::size_t n = offsets_.back();
+  const double ratio = dt / def_.dt;  // velocity entries are v times the nominal dt
+  for (std::size_t j = 0; j < 2 * n; ++j) x[j] += ratio * x[2 * n + j];
+  return x;
+}
+
+fluid::WallNodes Simulation::walls_of(const InterfaceVector& x) const {
+  const std::size_t n = offsets_.back();
+  GANNET_ASSERT(x.size() == 4 * n);
+  fluid::WallNodes w = wall_layout_;
+  for (std::size_t j = 0; j < n; ++j) {
+    w.x[j] = wall_layout_.x[j] + x[2 * j];
+    w.y[j] = wall_layout_.y[j] + x[2 * j + 1];
+    w.vx[j] = x[2 * (n + j)] / def_.dt;
+    w.vy[j] = x[2 * (n + j) + 1] / def_.dt;
+    if (!std::isfinite(w.x[j]) || !std::isfinite(w.y[j]) || !std::isfinite(w.vx[j]) ||
+        !std::isfinite(w.vy[j]))
+      throw NumericalError(fmt::format("the coupling iterate of wall node {} is not finite", j));
+  }
+  return w;
+}
+
+fluid::StepStats Simulation::exchange(double dt, const fluid::WallNodes& walls) {
+  const fluid::StepStats stats = fluid_.step(dt, walls);
+  scatter_loads();
+  for (auto& t : targets_) t->advance(dt);
+  return stats;
+}
+
+void Simulation::restore_checkpoints() {
+  fluid_.restore_state(checkpoint_);
+  for (auto& t : targets_) t->restore_state();
+}
+
 void Simulation::initialize() {
   offsets_.assign(1, 0);
   for (const auto& t : targets_) offsets_.push_back(offsets_.back() + t->wall().x.size());
-  fluid_.initialize(gather_walls());
+  wall_layout_ = gather_walls();
+  residual_floor_ =
+      kResidualFloor * fluid_.def().spacing * std::sqrt(static_cast<double>(interface_size()));
+  fluid_.initialize(wall_layout_);
   scatter_loads();
 }
 
+StepReport Simulation::step_explicit(double dt) {
+  StepReport report;
+  report.coupling_iterations = 1;
+  if (def_.scheme == Scheme::one_way) {
+    report.fluid = exchange(dt, gather_walls());
+  } else {
+    const InterfaceVector x = predict_interface(dt);
+    report.fluid = exchange(dt, walls_of(x));
+    report.coupling_residual = relative_residual(x, read_interface(), residual_floor_);
+  }
+  report.penetrations = recover_penetration();
+  return report;
+}
+
+StepReport Simulation::step_implicit(double dt) {
+  // Block Gauss-Seidel from the checkpoints at t^n: the fluid steps with the iterate's wall,
+  // the targets advance under its loads and answer H(x); the accelerator proposes the next x.
+  StepReport report;
+  InterfaceVector x = predict_interface(dt);
+  accelerator_->begin_step();
+  for (int k = 1;; ++k) {
+    if (k > 1) restore_checkpoints();
+    report.fluid = exchange(dt, walls_of(x));
+    const InterfaceVector h = read_interface();
+    const double residual = relative_residual(x, h, residual_floor_);
+    report.coupling_iterations = k;
+    report.coupling_residual = residual;
+    if (residual <= def_.tolerance || k >= def_.max_iterations) {
+      report.coupling_converged = residual <= def_.tolerance;
+      accelerator_->end_step(x, h);
+      break;
+    }
+    x = accelerator_->next(x, h);
+  }
+  report.penetrations = recover_penetration();
+  return report;
+}
+
 StepReport Simulation::advance() {
-  // The one-way scheme: the fixed targets give their walls, the fluid steps, the loads go back.
   const double dt_nominal = std::min(def_.dt, def_.end_time - time_ + 1e-15 * def_.end_time);
   double dt = std::min(dt_try_, dt_nominal);
   std::vector<std::string> failures;
   for (int attempt = 0; attempt <= def_.max_retries; ++attempt, dt *= 0.5) {
+    checkpoint_ = fluid_.save_state();
     for (auto& t : targets_) t->save_state();
     try {
-      StepReport report;
-      report.fluid = fluid_.step(dt, gather_walls());
-      report.penetrations = recover_penetration();
-      scatter_loads();
-      for (auto& t : targets_) t->advance(dt);
+      StepReport report = is_implicit(def_.scheme) ? step_implicit(dt) : step_explicit(dt);
       time_ += dt;
       report.step = ++steps_;
       report.time = time_;
@@ -81,15 +229,19 @@ StepReport Simulation::advance() {
       dt_try_ = std::min(def_.dt, 2.0 * dt);  // grow back towards the nominal step
       return report;
     } catch (const NumericalError& e) {
-      for (auto& t : targets_) t->restore_state();
+      // Both sides go back to t^n; the reused columns of IQN-ILS belong to the failed path.
+      restore_checkpoints();
+      if (accelerator_) accelerator_->reset();
       failures.push_back(fmt::format("dt = {:.4g} s: {}", dt, e.what()));
     }
   }
-  throw NumericalError(fmt::format("step {} from t = {:.6g} s failed {} times:\n  {}", steps_ + 1, time_,
-                                   failures.size(), fmt::join(failures, "\n  ")));
+  throw NumericalError(fmt::format("step {} from t = {:.6g} s failed {} times:\n  {}", steps_ + 1,
+                                   time_, failures.size(), fmt::join(failures, "\n  ")));
 }
 
-bool Simulation::is_ongoing() const { return time_ < def_.end_time * (1.0 - 1e-12); }
+bool Simulation::is_ongoing() const {
+  return time_ < def_.end_time * (1.0 - 1e-12);
+}
 
 void Simulation::finalize() {}
 

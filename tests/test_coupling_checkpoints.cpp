@@ -1,0 +1,186 @@
+// Checkpoints of the coupling loop (coupling/simulation.hpp). With fixed targets every scheme is
+// the one-way scheme: the interface residual is exactly 0 after the first iteration, so the
+// implicit schemes stop there, and the states are bit for bit the same. A NumericalError after
+// the fluid step (here from a target's advance) goes to the retry with dt/2 from the
+// checkpoints of both sides at t^n, so the run equals the fluid stepped by hand with those steps.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/error.hpp"
+#include "coupling/simulation.hpp"
+#include "structure/rigid_plate.hpp"
+
+namespace gannet::coupling {
+namespace {
+
+constexpr double kH = 1e-3;                  // particle spacing, m
+constexpr double kSpeed = 5.0;               // the block's initial speed, m/s (downwards)
+constexpr double kDt = kH / (3.0 * kSpeed);  // s
+
+fluid::FluidDef water() {
+  fluid::FluidDef d;
+  d.spacing = kH;
+  d.scaling_velocity = kSpeed;
+  d.gravity = {0.0, -9.81};
+  d.domain = {{-0.05, -0.05}, {0.05, 0.05}};
+  return d;
+}
+
+/// A 10 x 10 block of water, its lowest row 1.2 h above y = 0, falling at kSpeed.
+fluid::Particles block() {
+  fluid::Particles P;
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 10; ++i) P.push_back((i - 4.5) * kH, (j + 1.2) * kH, 0.0, -kSpeed);
+  return P;
+}
+
+std::vector<std::unique_ptr<structure::Target>> plate() {
+  structure::RigidPlateDef d;
+  d.name = "plate";
+  d.start = {-0.02, 0.0};
+  d.end = {0.02, 0.0};
+  d.node_spacing = kH;
+  std::vector<std::unique_ptr<structure::Target>> t;
+  t.push_back(std::make_unique<structure::RigidPlate>(d));
+  return t;
+}
+
+struct Outcome {
+  fluid::Particles particles;
+  fluid::WallLoads loads;
+  std::vector<StepReport> reports;
+};
+
+Outcome run(Scheme scheme, int steps, std::vector<std::unique_ptr<structure::Target>> targets,
+            fluid::Particles particles = block()) {
+  CouplingDef def;
+  def.scheme = scheme;
+  def.dt = kDt;
+  def.end_time = 1.0;  // far away: the test counts the steps
+  Simulation sim(def, fluid::FluidSolver(water(), std::move(particles)), std::move(targets));
+  sim.initialize();
+  Outcome o;
+  for (int s = 0; s < steps; ++s) o.reports.push_back(sim.advance());
+  o.particles = sim.fluid().particles();
+  o.loads = sim.fluid().wall_loads();
+  return o;
+}
+
+TEST(CouplingCheckpoints, WithAFixedTargetEverySchemeIsTheOneWayScheme) {
+  // 40 steps of a block hitting a rigid plate: contact, spreading, particles added and removed,
+  // penetration recovery. Every scheme gives the one-way particles and loads exactly; the
+  // implicit ones converge at their first iteration with a residual of exactly 0.
+  const int steps = 40;
+  const Outcome ref = run(Scheme::one_way, steps, plate());
+  double fy = 0.0;
+  for (double f : ref.loads.fy) fy += f;
+  ASSERT_LT(fy, -1.0) << "the block must press on the plate at the end (N/m)";
+  for (const StepReport& r : ref.reports) {
+    EXPECT_EQ(r.coupling_iterations, 1);
+    EXPECT_EQ(r.coupling_residual, 0.0);
+  }
+  for (Scheme scheme : {Scheme::explicit_staggered, Scheme::implicit_aitken, Scheme::iqn_ils}) {
+    SCOPED_TRACE(std::string(scheme_name(scheme)));
+    const Outcome o = run(scheme, steps, plate());
+    EXPECT_EQ(o.particles.x, ref.particles.x);
+    EXPECT_EQ(o.particles.y, ref.particles.y);
+    EXPECT_EQ(o.particles.vx, ref.particles.vx);
+    EXPECT_EQ(o.particles.vy, ref.particles.vy);
+    EXPECT_EQ(o.particles.p, ref.particles.p);
+    EXPECT_EQ(o.loads.fx, ref.loads.fx);
+    EXPECT_EQ(o.loads.fy, ref.loads.fy);
+    for (std::size_t s = 0; s < o.reports.size(); ++s) {
+      EXPECT_EQ(o.reports[s].coupling_iterations, 1) << "step " << s + 1;
+      EXPECT_EQ(o.reports[s].coupling_residual, 0.0) << "step " << s + 1;
+      EXPECT_TRUE(o.reports[s].coupling_converged);
+      EXPECT_EQ(o.reports[s].penetrations, ref.reports[s].penetrations);
+    }
+  }
+}
+
+/// A fixed wall far below the fluid whose advance() throws NumericalError once, at its
+/// `fail_at`-th call: a target failing after the fluid has stepped.
+class FlakyWall final : public structure::Target {
+ public:
+  explicit FlakyWall(int fail_at) : fail_at_(fail_at) {
+    for (int i = 0; i <= 10; ++i) {
+      wall_.x.push_back(-0.01 + 0.002 * i), wall_.y.push_back(-0.04);
+      wall_.vx.push_back(0.0), wall_.vy.push_back(0.0);
+    }
+  }
+  const std::string& name() const override { return name_; }
+  structure::WallGeometry wall() const override { return wall_; }
+  void set_loads(const std::vector<double>&, const std::vector<double>&) override {}
+  std::size_t recover_penetration(const std::vector<double>&, const std::vector<double>&,
+                                  std::vector<double>&, std::vector<double>&,
+                                  double) const override {
+    return 0;
+  }
+  void advance(double) override {
+    if (++calls_ == fail_at_) throw NumericalError("the flaky wall failed on purpose");
+  }
+  void save_state() override { ++saves_; }
+  void restore_state() override { ++restores_; }
+  std::vector<structure::Reported> report() const override { return {}; }
+
+  int saves_ = 0, restores_ = 0;
+
+ private:
+  std::string name_ = "flaky";
+  structure::WallGeometry wall_;
+  int fail_at_;
+  int calls_ = 0;
+};
+
+TEST(CouplingCheckpoints, AFailureAfterTheFluidStepIsRetriedFromBothCheckpoints) {
+  // A free block (no contact) and a wall whose 3rd advance throws. Step 3 is retried with
+  // dt/2 from the fluid's checkpoint at t^n (the failed attempt had already stepped the fluid)
+  // and the target's, then step 4 grows back to dt: the particles equal the fluid stepped by
+  // hand with dt, dt, dt/2, dt, dt, bit for bit, in every scheme.
+  fluid::Particles P;
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 6; ++i) P.push_back(i * kH, 0.01 + j * kH, 1.0, -kSpeed);
+  fluid::FluidSolver reference(water(), P);
+  {
+    FlakyWall w(0);
+    const structure::WallGeometry g = w.wall();
+    fluid::WallNodes walls;
+    walls.x = g.x, walls.y = g.y, walls.vx = g.vx, walls.vy = g.vy;
+    walls.owner.assign(g.x.size(), 0);
+    for (int i = 0; i + 1 < static_cast<int>(g.x.size()); ++i) walls.segments.push_back({i, i + 1});
+    reference.initialize(walls);
+    for (double dt : {kDt, kDt, 0.5 * kDt, kDt, kDt}) reference.step(dt, walls);
+  }
+  for (Scheme scheme :
+       {Scheme::one_way, Scheme::explicit_staggered, Scheme::implicit_aitken, Scheme::iqn_ils}) {
+    SCOPED_TRACE(std::string(scheme_name(scheme)));
+    std::vector<std::unique_ptr<structure::Target>> targets;
+    targets.push_back(std::make_unique<FlakyWall>(3));
+    const auto* flaky = static_cast<const FlakyWall*>(targets[0].get());
+    CouplingDef def;
+    def.scheme = scheme;
+    def.dt = kDt;
+    def.end_time = 1.0;
+    Simulation sim(def, fluid::FluidSolver(water(), P), std::move(targets));
+    sim.initialize();
+    std::vector<StepReport> reports;
+    for (int s = 0; s < 5; ++s) reports.push_back(sim.advance());
+    EXPECT_EQ(reports[2].retries, 1);
+    EXPECT_EQ(reports[2].dt, 0.5 * kDt);
+    EXPECT_EQ(reports[3].dt, kDt);
+    EXPECT_EQ(flaky->saves_, 6);     // one per attempt
+    EXPECT_EQ(flaky->restores_, 1);  // the failed attempt only: fixed targets need one iteration
+    EXPECT_EQ(sim.fluid().particles().x, reference.particles().x);
+    EXPECT_EQ(sim.fluid().particles().y, reference.particles().y);
+    EXPECT_EQ(sim.fluid().particles().vy, reference.particles().vy);
+    EXPECT_DOUBLE_EQ(sim.time(), 4.5 * kDt);
+  }
+}
+
+}  // namespace
+}  // namespace gannet::coupling
