@@ -97,7 +97,13 @@ std::size_t Simulation::recover_penetration() {
   return fluid_.recover_last_move([&](const std::vector<double>& x0, const std::vector<double>& y0,
                                       std::vector<double>& x, std::vector<double>& y) {
     std::size_t moved = 0;
-    for (const auto& t : targets_) moved += t->recover_penetration(x0, y0, x, y, clearance);
+    for (const auto& t : targets_) {
+      moved += t->recover_penetration(x0, y0, x, y, clearance);
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
+          throw NumericalError(fmt::format("target '{}' put a particle back at a non-finite position, from ({:.6g}, {:.6g}) m",
+                                           t->name(), x0[i], y0[i]));
+    }
     return moved;
   });
 }

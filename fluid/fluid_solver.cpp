@@ -135,6 +135,9 @@ std::pair<int, int> improve_particles(Particles& P, const Mesh& mesh, const Wall
       x += P.x[n], y += P.y[n], vx += P.vx[n], vy += P.vy[n], p += P.p[n];
       ++particles;
     }
+    // An edge between two wall nodes that is not a wall segment (it cuts across a narrow part
+    // of a solid, as near a leading edge's tail) has no fluid to take from: never fill it.
+    if (particles == 0) return;
     added.push_back(x / count, y / count, vx / particles, vy / particles, p / particles);
   };
   auto position = [&](int n) { return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]}; };
@@ -533,7 +536,12 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     } else {
       P.vx[i] += dt * def_.gravity.x, P.vy[i] += dt * def_.gravity.y, P.p[i] = 0.0;
     }
+    const double x_before = P.x[i], y_before = P.y[i];
     P.x[i] += dt * P.vx[i], P.y[i] += dt * P.vy[i];
+    if (!std::isfinite(P.x[i]) || !std::isfinite(P.y[i]) || !std::isfinite(P.vx[i]) || !std::isfinite(P.vy[i]))
+      throw NumericalError(fmt::format("particle {} has a non-finite {} after the move, from {}",
+                                       P.id[i], std::isfinite(P.vx[i]) && std::isfinite(P.vy[i]) ? "position" : "velocity",
+                                       where(x_before, y_before)));
     std::uint8_t f = 0;
     if (mesh.free_surface[i]) f |= kFreeSurface;
     if (mesh.in_element[i]) f |= kInElement;

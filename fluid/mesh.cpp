@@ -213,12 +213,40 @@ Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
     }
   }
 
-  // Fragments: triangles joined through shared particles (never through wall nodes).
+  // Fragments: the fluid's triangles joined through shared particles, never through wall nodes.
+  // A triangle that touches a wall joins nothing by itself: a film one particle thick, left on
+  // a wall (the nose of a leading edge the bird has parted on), is not a bridge of fluid
+  // between two bodies. Its particles go to the nearest body along the film, so a film between
+  // two bodies is shared out between them, one layer of triangles at a time from each end.
   UnionFind sets(np);
+  std::vector<char> core(np, 0);  // in a triangle without wall nodes
   for (const auto& t : mesh.triangles) {
+    if (mesh.is_wall(t[0]) || mesh.is_wall(t[1]) || mesh.is_wall(t[2])) continue;
+    sets.unite(t[0], t[1]), sets.unite(t[1], t[2]);
+    core[t[0]] = core[t[1]] = core[t[2]] = 1;
+  }
+  std::vector<int> label(np, -1);
+  for (std::size_t i = 0; i < np; ++i)
+    if (core[i]) label[i] = sets.find(static_cast<int>(i));
+  for (bool changed = true; changed;) {  // one layer per sweep, from every body at once
+    changed = false;
+    std::vector<int> next = label;
+    for (const auto& t : mesh.triangles) {
+      int known = -1;
+      for (int n : t)
+        if (!mesh.is_wall(n) && label[n] >= 0) known = label[n];
+      if (known < 0) continue;
+      for (int n : t)
+        if (!mesh.is_wall(n) && label[n] < 0 && next[n] < 0) next[n] = known, changed = true;
+    }
+    label.swap(next);
+  }
+  for (std::size_t i = 0; i < np; ++i)
+    if (label[i] >= 0 && !core[i]) sets.unite(static_cast<int>(i), label[i]);
+  for (const auto& t : mesh.triangles) {  // a body that is only a film: its own fragment
     int first = -1;
     for (int n : t) {
-      if (mesh.is_wall(n)) continue;
+      if (mesh.is_wall(n) || label[n] >= 0) continue;
       if (first < 0) first = n; else sets.unite(first, n);
     }
   }

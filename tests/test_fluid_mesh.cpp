@@ -99,3 +99,29 @@ TEST(HilbertOrder, IsAPermutation) {
   std::sort(order.begin(), order.end());
   for (std::size_t i = 0; i < order.size(); ++i) EXPECT_EQ(order[i], i);
 }
+
+// Two blocks on a wall, joined only by a film one particle thick lying on it: every triangle of
+// the film touches the wall, so it is no bridge of fluid. They are two fragments, and the film
+// is shared out: each of its particles goes to the block nearer along it.
+TEST(Fragments, AFilmOneParticleThickOnAWallDoesNotJoinTwoBodies) {
+  const double h = kParams.h;
+  std::vector<double> wx, wy;
+  std::vector<std::array<int, 2>> segments;
+  for (int i = 0; i <= 30; ++i) wx.push_back(i * h), wy.push_back(0.0);
+  for (int i = 0; i < 30; ++i) segments.push_back({i, i + 1});  // fluid above (on the left)
+  Points p;
+  p.lattice(5, 4, h, 2 * h, 0.5 * h);                        // block A, x in [2h, 6h]
+  p.lattice(5, 4, h, 21 * h, 0.5 * h);                       // block B, x in [21h, 25h]
+  const std::size_t film_begin = p.x.size();
+  for (int i = 7; i <= 20; ++i) p.x.push_back(i * h), p.y.push_back(0.5 * h);  // the film
+  const Mesh m = build_mesh(p.x, p.y, wx, wy, segments, kParams);
+  EXPECT_EQ(m.fragment_count, 2);
+  const int a = m.fragment[0], b = m.fragment[20];
+  EXPECT_NE(a, b);
+  for (std::size_t i = film_begin; i < p.x.size(); ++i) {
+    ASSERT_TRUE(m.in_element[i]) << "film particle at x = " << p.x[i] / h << " h";
+    const double x = p.x[i] / h;
+    if (x < 13.0) EXPECT_EQ(m.fragment[i], a) << "x = " << x << " h";
+    if (x > 14.0) EXPECT_EQ(m.fragment[i], b) << "x = " << x << " h";
+  }
+}
