@@ -13,6 +13,7 @@
 #include "cases/case_reader.hpp"
 #include "cases/default_case.hpp"
 #include "cases/runner.hpp"
+#include "cases/validate.hpp"
 #include "common/error.hpp"
 #include "postproc/render.hpp"
 
@@ -143,6 +144,60 @@ int render_command(const RenderCliOptions& opt) {
   return kExitSuccess;
 }
 
+// ---------------------------------------------------------------------------------------------
+// gannet validate [STUDY...] [--quick] [--out DIR] [--jobs N]
+
+struct ValidateCliOptions {
+  std::vector<std::string> studies;  // empty: all of them
+  bool quick = false;
+  std::string out_dir = "validation";
+  unsigned jobs = 0;                 // 0: the number of cores
+};
+
+CLI::App* setup_validate(CLI::App& app, ValidateCliOptions& opt) {
+  CLI::App* validate = app.add_subcommand(
+      "validate", "Run the validation studies and write their plots, CSVs and report.md");
+  validate->add_option("study", opt.studies,
+                       fmt::format("The studies to run: {}. Without any, all of them",
+                                   fmt::join(cases::validation::study_names(), ", ")))
+      ->type_name("STUDY");
+  validate->add_flag("--quick", opt.quick,
+                     "The reduced set for CI: 10 and 100 m/s, convergence with h = L/10 and "
+                     "L/20, the profile; no birds unless named");
+  validate->add_option("--out", opt.out_dir, "The output folder, created if needed")
+      ->type_name("DIR")
+      ->capture_default_str();
+  validate->add_option("--jobs", opt.jobs, "Runs at a time (default: the number of cores)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  validate->footer(
+      "Each run is a child `gannet run` of this program, into DIR/runs/<run>/ with its log "
+      "there.\nDIR gets report.md (every check, its reference, value, tolerance and PASS/FAIL), "
+      "a PNG and its CSV per study, and bookkeeping.png.\n"
+      "\n"
+      "Exit codes:\n"
+      "  0  every check passes\n"
+      "  1  a check fails (or an internal error)\n"
+      "  2  bad input: an unknown study, an output folder that cannot be written; nothing is run\n"
+      "\n"
+      "Examples:\n"
+      "  gannet validate --quick\n"
+      "  gannet validate speed profile --out validation --jobs 2");
+  return validate;
+}
+
+int validate_command(const ValidateCliOptions& opt, int argc, char** argv) {
+  cases::validation::ValidateOptions vo;
+  vo.studies = opt.studies;
+  vo.quick = opt.quick;
+  vo.out_dir = opt.out_dir;
+  vo.jobs = opt.jobs;
+  for (int i = 0; i < argc; ++i) vo.command += (i ? " " : "") + std::string(i ? argv[i] : "gannet");
+  cases::validation::select_studies(vo.studies, vo.quick);  // an unknown study: exit 2 first
+  check_out_dir(opt.out_dir);
+  return cases::validation::validate(vo);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -158,6 +213,8 @@ int main(int argc, char** argv) {
   const CLI::App* run = setup_run(app, run_options);
   RenderCliOptions render_options;
   const CLI::App* render = setup_render(app, render_options);
+  ValidateCliOptions validate_options;
+  const CLI::App* validate = setup_validate(app, validate_options);
 
   try {
     try {
@@ -167,6 +224,7 @@ int main(int argc, char** argv) {
     }
     if (run->parsed()) return run_command(run_options);
     if (render->parsed()) return render_command(render_options);
+    if (validate->parsed()) return validate_command(validate_options, argc, argv);
     return kExitBadInput;
   } catch (const InputError& e) {
     std::cerr << "gannet: error: " << e.what() << "\n";

@@ -1,0 +1,33 @@
+# Writes OUT, a header with the git commit of SOURCE_DIR, for `gannet validate`'s report. Run at
+# every build (cases/CMakeLists.txt); OUT is rewritten only when its text changes, so that only
+# cases/validate.cpp recompiles after a commit. Read-only git commands only.
+set(commit "unknown (not a git checkout)")
+set(changes false)
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${SOURCE_DIR}
+    OUTPUT_VARIABLE head RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(rc EQUAL 0)
+    set(commit "${head}")
+    # --no-optional-locks: do not refresh the index, which others may be using.
+    execute_process(COMMAND ${GIT_EXECUTABLE} --no-optional-locks diff --quiet HEAD --
+      WORKING_DIRECTORY ${SOURCE_DIR} RESULT_VARIABLE dirty OUTPUT_QUIET ERROR_QUIET)
+    if(dirty EQUAL 1)
+      set(changes true)
+    endif()
+  endif()
+endif()
+set(text "#pragma once\n// Generated at build time by cases/validate_commit.cmake.\n"
+  "namespace gannet::cases::validation {\n"
+  "/// The git commit gannet was built from.\n"
+  "inline constexpr const char* kGitCommit = \"${commit}\";\n"
+  "/// Whether tracked files differed from that commit when it was built.\n"
+  "inline constexpr bool kGitLocalChanges = ${changes};\n"
+  "}  // namespace gannet::cases::validation\n")
+set(old "")
+if(EXISTS "${OUT}")
+  file(READ "${OUT}" old)
+endif()
+if(NOT old STREQUAL text)
+  file(WRITE "${OUT}" "${text}")
+endif()

@@ -1,0 +1,203 @@
+#include "cases/validate_metrics.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace gannet::cases::validation {
+
+namespace {
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+std::string trim(std::string s) {
+  const auto blank = [](unsigned char c) { return std::isspace(c) != 0; };
+  while (!s.empty() && blank(static_cast<unsigned char>(s.back()))) s.pop_back();
+  std::size_t i = 0;
+  while (i < s.size() && blank(static_cast<unsigned char>(s[i]))) ++i;
+  return s.substr(i);
+}
+
+/// The segment [i, i+1] of the non-decreasing t that holds tq: the last i with t[i] <= tq.
+std::size_t segment_of(std::span<const double> t, double tq) {
+  const auto it = std::upper_bound(t.begin(), t.end(), tq);
+  const std::size_t i = static_cast<std::size_t>(it - t.begin());
+  return i == 0 ? 0 : std::min(i - 1, t.size() - 2);
+}
+
+void check_window(std::span<const double> t, double a, double b, const char* what) {
+  if (t.empty() || !(a >= t.front()) || !(b <= t.back()) || !(a <= b))
+    throw std::domain_error(
+        t.empty() ? fmt::format("{}: no samples", what)
+                  : fmt::format("{}: the window [{:.6g}, {:.6g}] is not inside the samples "
+                                "[{:.6g}, {:.6g}]",
+                                what, a, b, t.front(), t.back()));
+}
+
+}  // namespace
+
+const std::vector<double>& Table::column(std::string_view name) const {
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    if (columns[c] == name) return data[c];
+  throw std::out_of_range(fmt::format("{}: no column '{}'", source, name));
+}
+
+bool Table::has(std::string_view name) const {
+  return std::find(columns.begin(), columns.end(), name) != columns.end();
+}
+
+Table parse_table(const std::string& text, const std::string& source) {
+  Table table;
+  table.source = source;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++number;
+    line = trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields = split_fields(line);
+    if (!header) {
+      for (auto& f : fields) table.columns.push_back(trim(f));
+      table.data.resize(table.columns.size());
+      header = true;
+      continue;
+    }
+    if (fields.size() != table.columns.size())
+      throw std::runtime_error(fmt::format("{}:{}: {} fields, but the header has {}", source,
+                                           number, fields.size(), table.columns.size()));
+    for (std::size_t c = 0; c < fields.size(); ++c) {
+      const std::string f = trim(fields[c]);
+      char* end = nullptr;
+      errno = 0;
+      const double v = std::strtod(f.c_str(), &end);
+      if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE)
+        throw std::runtime_error(fmt::format("{}:{}: '{}' in column '{}' is not a number", source,
+                                             number, f, table.columns[c]));
+      table.data[c].push_back(v);
+    }
+  }
+  if (!header) throw std::runtime_error(fmt::format("{}: no header line", source));
+  return table;
+}
+
+Table read_table(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot read it", path.string()));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_table(text.str(), path.string());
+}
+
+std::optional<double> first_nonzero_time(std::span<const double> t, std::span<const double> y) {
+  for (std::size_t i = 0; i < t.size() && i < y.size(); ++i)
+    if (y[i] != 0.0) return t[i];
+  return std::nullopt;
+}
+
+double interpolate(std::span<const double> x, std::span<const double> y, double xq) {
+  check_window(x, xq, xq, "interpolate");
+  if (x.size() == 1) return y[0];
+  const std::size_t i = segment_of(x, xq);
+  const double dx = x[i + 1] - x[i];
+  if (dx <= 0.0) return y[i + 1];
+  const double s = (xq - x[i]) / dx;
+  return (1.0 - s) * y[i] + s * y[i + 1];
+}
+
+double integrate(std::span<const double> t, std::span<const double> y, double a, double b) {
+  check_window(t, a, b, "integrate");
+  double sum = 0.0;
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    const double lo = std::max(a, t[i]), hi = std::min(b, t[i + 1]);
+    if (!(hi > lo)) continue;
+    const double dt = t[i + 1] - t[i];
+    const auto at = [&](double tq) { return y[i] + (y[i + 1] - y[i]) * (tq - t[i]) / dt; };
+    sum += 0.5 * (hi - lo) * (at(lo) + at(hi));
+  }
+  return sum;
+}
+
+double time_mean(std::span<const double> t, std::span<const double> y, double a, double b) {
+  if (!(b > a))
+    throw std::domain_error(fmt::format("time_mean: an empty window [{:.6g}, {:.6g}]", a, b));
+  return integrate(t, y, a, b) / (b - a);
+}
+
+double rms_difference(std::span<const double> ta, std::span<const double> ya, double start_a,
+                      std::span<const double> tb, std::span<const double> yb, double start_b,
+                      double duration, std::size_t points) {
+  if (!(duration > 0.0) || points < 2)
+    throw std::domain_error("rms_difference: needs duration > 0 and at least 2 points");
+  check_window(ta, start_a, start_a + duration, "rms_difference, first curve");
+  check_window(tb, start_b, start_b + duration, "rms_difference, second curve");
+  const double ds = duration / static_cast<double>(points - 1);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < points; ++k) {
+    // The last sample sits exactly on the window's end, which rounding may push past it.
+    const double s = k + 1 == points ? duration : ds * static_cast<double>(k);
+    const double d = interpolate(ta, ya, std::min(start_a + s, ta.back())) -
+                     interpolate(tb, yb, std::min(start_b + s, tb.back()));
+    sum += (k == 0 || k + 1 == points ? 0.5 : 1.0) * d * d;
+  }
+  return std::sqrt(sum * ds / duration);
+}
+
+double max_relative_drift(std::span<const double> y) {
+  if (y.empty() || y[0] == 0.0)
+    throw std::invalid_argument("max_relative_drift: needs a non-zero first value");
+  double worst = 0.0;
+  for (double v : y)
+    if (std::abs(v - y[0]) > std::abs(worst)) worst = v - y[0];
+  return worst / std::abs(y[0]);
+}
+
+std::optional<double> first_time_below(std::span<const double> t, std::span<const double> y,
+                                       double from, double level) {
+  if (t.empty() || from > t.back()) return std::nullopt;
+  if (from >= t.front() && interpolate(t, y, from) < level) return from;
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    if (t[i + 1] <= from || !(y[i + 1] < level)) continue;
+    // y crosses the level inside [max(from, t[i]), t[i+1]].
+    const double lo = std::max(from, t[i]);
+    const double ylo = t[i + 1] > t[i] && lo > t[i] ? interpolate(t, y, lo) : y[i];
+    if (ylo < level) return lo;
+    const double s = (ylo - level) / (ylo - y[i + 1]);
+    return lo + s * (t[i + 1] - lo);
+  }
+  return std::nullopt;
+}
+
+std::optional<ProfileDifference> max_profile_difference(std::span<const double> x,
+                                                        std::span<const double> p,
+                                                        std::span<const double> x_ref,
+                                                        std::span<const double> p_ref,
+                                                        double x_max) {
+  std::optional<ProfileDifference> best;
+  for (std::size_t i = 0; i < x.size() && i < p.size(); ++i) {
+    const double ax = std::abs(x[i]);
+    if (!(ax < x_max) || x_ref.empty() || ax < x_ref.front() || ax > x_ref.back()) continue;
+    const double d = std::abs(p[i] - interpolate(x_ref, p_ref, ax));
+    if (!best) best = ProfileDifference{};
+    ++best->samples;
+    if (d >= best->value) best->value = d, best->at = x[i];
+  }
+  return best;
+}
+
+}  // namespace gannet::cases::validation

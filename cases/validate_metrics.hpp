@@ -1,0 +1,86 @@
+#pragma once
+// The numbers `gannet validate` measures on a run's history.csv and profiles/: first contact,
+// time means and integrals (trapezoid), RMS differences of curves, drifts, level crossings, and
+// the CSV reader that reads them back. Plain functions of plain arrays, tested on synthetic data
+// with known answers (tests/test_validate.cpp).
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gannet::cases::validation {
+
+/// A CSV table of numbers with a header line, read back from a run (history.csv, a profile).
+struct Table {
+  std::string source;                     ///< where it was read from, for messages
+  std::vector<std::string> columns;       ///< the header
+  std::vector<std::vector<double>> data;  ///< data[c][r]: column c, row r
+  /// The values of column `name`; throws std::out_of_range naming the column and the source.
+  const std::vector<double>& column(std::string_view name) const;
+  bool has(std::string_view name) const;
+  std::size_t rows() const { return data.empty() ? 0 : data.front().size(); }
+};
+
+/// Parses CSV text: a header line, then rows of numbers with as many fields. Lines starting with
+/// '#' and blank lines are skipped. Throws std::runtime_error naming `source` and the line.
+Table parse_table(const std::string& text, const std::string& source);
+/// Reads and parses the CSV file at `path`; throws std::runtime_error naming it.
+Table read_table(const std::filesystem::path& path);
+
+/// First contact: the first t[i] with y[i] != 0 (a probe's pressure, Pa), s; nullopt when y is
+/// zero throughout. @pre t.size() == y.size().
+std::optional<double> first_nonzero_time(std::span<const double> t, std::span<const double> y);
+
+/// The piecewise-linear interpolant of the samples (x, y) at xq. x is non-decreasing (repeated
+/// values allowed: the later sample wins). Throws std::domain_error when xq is outside
+/// [x.front(), x.back()] or there are no samples.
+double interpolate(std::span<const double> x, std::span<const double> y, double xq);
+
+/// The integral over [a, b] (a <= b, in the unit of t) of the piecewise-linear interpolant of
+/// (t, y): the trapezoid rule, with the window's ends interpolated. t is non-decreasing (a
+/// repeated time is a segment of zero length). Throws std::domain_error when [a, b] is not
+/// inside [t.front(), t.back()].
+double integrate(std::span<const double> t, std::span<const double> y, double a, double b);
+
+/// The time-weighted mean of y over [a, b], a < b: integrate(t, y, a, b) / (b - a).
+double time_mean(std::span<const double> t, std::span<const double> y, double a, double b);
+
+/// The RMS difference of two curves over a common window of `duration` (> 0) after their own
+/// start times: sqrt((1/duration) * integral over [0, duration] of (ya(start_a + s) -
+/// yb(start_b + s))^2 ds), both interpolated linearly onto `points` (>= 2) uniform samples and
+/// integrated by the trapezoid rule. In the unit of y. Throws std::domain_error when a window
+/// is not inside its curve's samples.
+double rms_difference(std::span<const double> ta, std::span<const double> ya, double start_a,
+                      std::span<const double> tb, std::span<const double> yb, double start_b,
+                      double duration, std::size_t points = 4001);
+
+/// The largest relative drift from the first value, signed: (y[k] - y[0]) / |y[0]| for the k
+/// that maximises |y[k] - y[0]|. Throws std::invalid_argument when y is empty or y[0] == 0.
+double max_relative_drift(std::span<const double> y);
+
+/// The first time at or after `from` where y falls below `level`, interpolated linearly between
+/// the samples; `from` itself when y(from) < level already; nullopt when it never does.
+std::optional<double> first_time_below(std::span<const double> t, std::span<const double> y,
+                                       double from, double level);
+
+/// What max_profile_difference found.
+struct ProfileDifference {
+  double value = 0.0;       ///< max |p - p_ref|, in the unit of p
+  double at = 0.0;          ///< the x where it occurs, in the unit of x
+  std::size_t samples = 0;  ///< how many samples were compared
+};
+
+/// The largest |p(x) - p_ref(|x|)| over the samples with |x| < x_max, p_ref interpolated in the
+/// reference table (x_ref increasing, from 0: a profile symmetric about x = 0). Samples beyond
+/// the reference's range are skipped; nullopt when no sample counts.
+std::optional<ProfileDifference> max_profile_difference(std::span<const double> x,
+                                                        std::span<const double> p,
+                                                        std::span<const double> x_ref,
+                                                        std::span<const double> p_ref,
+                                                        double x_max);
+
+}  // namespace gannet::cases::validation
