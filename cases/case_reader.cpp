@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
+#include <tuple>
 
 #include <toml++/toml.h>
 
@@ -45,11 +46,23 @@ const std::vector<TableSchema>& schema() {
       {"time", false, {"dt", "end", "max_retries"}},
       {"domain", false, {"box"}},
       {"coupling", false, {"scheme", "omega", "tolerance", "max_iterations", "reuse"}},
-      {"output", false, {"vtk_interval", "progress"}},
+      {"output", false, {"vtk_interval", "progress", "render", "render_field", "render_every"}},
       {"body",
        true,
        {"name", "shape", "center", "size", "tip", "radius", "length", "direction", "velocity"}},
-      {"target", true, {"name", "type", "start", "end", "nose", "degree", "straight", "node_spacing"}},
+      {"target",
+       true,
+       {"name", "type", "start", "end", "nose", "degree", "straight", "node_spacing",
+        // rigid_body
+        "mount", "shape", "center", "size", "angle", "outline", "density", "mass", "inertia",
+        "hinge", "rotational_stiffness", "rotational_damping", "kx", "ky", "cx", "cy", "lock_x",
+        "lock_y", "lock_rotation", "initial_rotation", "initial_displacement", "initial_velocity",
+        "initial_angular_velocity",
+        // elastic_beam
+        "thickness", "youngs_modulus", "poisson_ratio", "plane_strain", "elements",
+        "start_condition", "end_condition", "rayleigh_alpha", "rayleigh_beta",
+        // rigid_body and elastic_beam
+        "gravity", "monitor"}},
       {"probe", true, {"name", "type", "target", "at", "times"}},
   };
   return tables;
@@ -239,6 +252,7 @@ class Reader {
     read_output(scope(root, "output"), def.output);
     read_bodies(root, def);
     read_targets(root, def);
+    check_scheme(scope(root, "coupling"), def);
     read_probes(root, def);
     return def;
   }
@@ -552,6 +566,9 @@ class Reader {
   void read_output(const Scope& s, OutputDef& o) const {
     o.vtk_interval = number(s, "vtk_interval", o.vtk_interval, kNonNegative, "s", "1.0e-3");
     o.progress = boolean(s, "progress", o.progress);
+    o.render = boolean(s, "render", o.render);
+    o.render_field = choice(s, "render_field", o.render_field, {"pressure", "velocity", "fragment"});
+    o.render_every = integer(s, "render_every", o.render_every, 1, "2");
   }
 
   /// The keys of each body shape, for messages.
@@ -620,33 +637,255 @@ class Reader {
                        "Add a [[body]] with name, shape, center and size");
   }
 
+  /// A moving target needs a two-way scheme.
+  void check_scheme(const Scope& s, const CaseDef& def) const {
+    if (def.coupling.scheme != "one_way") return;
+    for (const TargetDef& t : def.targets)
+      if (t.moves()) {
+        const toml::node* n = s.get("scheme") ? s.get("scheme") : s.anchor;
+        throw InputError(
+            n ? where(n) : t.where, "coupling.scheme",
+            fmt::format("is \"one_way\"{}, but target '{}' (a {}, line {}) moves: a moving target "
+                        "needs explicit, implicit or iqn_ils",
+                        s.get("scheme") ? "" : " (the default)", t.name, t.type, t.where.line),
+            "Set [coupling] scheme = \"implicit\" (or \"iqn_ils\"; \"explicit\" only for a "
+            "target heavy against the fluid it moves)");
+      }
+  }
+
+  /// The keys each target type takes, besides name and type.
+  static const std::vector<std::string_view>& target_keys(const std::string& type) {
+    static const std::map<std::string, std::vector<std::string_view>, std::less<>> keys = {
+        {"rigid_plate", {"start", "end", "node_spacing"}},
+        {"rigid_leading_edge", {"nose", "degree", "straight", "node_spacing"}},
+        {"rigid_body",
+         {"mount", "shape", "center", "size", "angle", "outline", "density", "mass", "inertia",
+          "hinge", "rotational_stiffness", "rotational_damping", "kx", "ky", "cx", "cy", "lock_x",
+          "lock_y", "lock_rotation", "gravity", "node_spacing", "initial_rotation",
+          "initial_displacement", "initial_velocity", "initial_angular_velocity", "monitor"}},
+        {"elastic_beam",
+         {"start", "end", "thickness", "density", "youngs_modulus", "poisson_ratio", "plane_strain",
+          "elements", "start_condition", "end_condition", "rayleigh_alpha", "rayleigh_beta",
+          "gravity", "node_spacing", "monitor"}},
+    };
+    return keys.at(type);
+  }
+
   void read_targets(const toml::table& root, CaseDef& def) const {
     for (const Scope& s : elements(root, "target")) {
       TargetDef t;
       t.where = where(s.anchor);
       t.name = s.prefix.substr(std::string_view("target.").size());
-      t.type = choice(s, "type", std::nullopt, {"rigid_plate", "rigid_leading_edge"});
-      const bool plate = t.type == "rigid_plate";
-      const std::string keys =
-          plate ? "a rigid_plate takes start, end and optionally node_spacing"
-                : "a rigid_leading_edge takes nose, degree, straight and optionally node_spacing";
-      // Keys of the other type are errors, not silently ignored.
-      for (std::string_view key : plate ? std::vector<std::string_view>{"nose", "degree", "straight"}
-                                        : std::vector<std::string_view>{"start", "end"})
-        if (s.get(key))
-          fail_at(s, key, fmt::format("is not used by a {} target ({})", t.type, keys),
-                  fmt::format("Remove it: {}", keys));
+      t.type = choice(s, "type", std::nullopt,
+                      {"rigid_plate", "rigid_leading_edge", "rigid_body", "elastic_beam"});
+      const std::vector<std::string_view>& allowed = target_keys(t.type);
+      const std::string keys = fmt::format("a {} takes {}", t.type, fmt::join(allowed, ", "));
+      // Keys of the other types are errors, not silently ignored.
+      for (auto&& [key, node] : *s.table) {
+        const std::string_view k = key.str();
+        if (k != "name" && k != "type" && std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+          fail_at(s, k, fmt::format("is not used by a {} target ({})", t.type, keys),
+                  fmt::format("Remove it, or set type to the target type it belongs to"));
+      }
       if (s.get("node_spacing"))
         t.node_spacing = number(s, "node_spacing", std::nullopt, kPositive, "m", "1.0e-3");
-      if (plate) {
+      if (t.type == "rigid_plate") {
         t.start = vec2(s, "start", std::nullopt, "m", "[-0.1, 0.0]");
         t.end = vec2(s, "end", std::nullopt, "m", "[0.1, 0.0]");
         if (t.start.x == t.end.x && t.start.y == t.end.y)
           fail_at(s, "end", "is the same point as start", "Give the plate two distinct ends");
-      } else {
+      } else if (t.type == "rigid_leading_edge") {
         read_leading_edge(s, def, t);
+      } else {
+        if (s.get("gravity")) t.gravity = vec2(s, "gravity", std::nullopt, "m/s^2", "[0.0, -9.81]");
+        t.monitors = read_monitors(s);
+        if (t.type == "rigid_body")
+          read_rigid_body(s, t);
+        else
+          read_elastic_beam(s, t);
+        try_build(s, def, t);
       }
       def.targets.push_back(std::move(t));
+    }
+  }
+
+  /// [[target.monitor]]: name (unique in the target, non-empty, without dots) and at.
+  std::vector<MonitorDef> read_monitors(const Scope& s) const {
+    std::vector<MonitorDef> monitors;
+    const toml::node* n = s.get("monitor");
+    if (n == nullptr) return monitors;
+    if (!n->is_array_of_tables())
+      fail(n, s.dotted("monitor"), fmt::format("must be an array of tables [[target.monitor]], not {}", show(*n)),
+           "Write each monitor in its own [[target.monitor]] section after its [[target]], with "
+           "name and at");
+    std::map<std::string, int> lines;
+    const toml::array& array = *n->as_array();
+    for (std::size_t i = 0; i < array.size(); ++i) {
+      const toml::node& element = *array.get(i);
+      Scope m{element.as_table(), &element, s.dotted(fmt::format("monitor[{}]", i)),
+              fmt::format("the [[target.monitor]] of {} at line {}", s.header, where(&element).line)};
+      for (auto&& [key, node] : *m.table)
+        if (key.str() != "name" && key.str() != "at")
+          fail(&node, m.dotted(key.str()),
+               fmt::format("unknown key '{}'; the keys of [[target.monitor]] are: name, at", key.str()),
+               "Remove it or fix its spelling");
+      MonitorDef d;
+      d.where = where(&element);
+      d.name = text(m, "name", std::nullopt);
+      if (d.name.empty() || d.name.find('.') != std::string::npos)
+        fail_at(m, "name", fmt::format("must be a non-empty name without dots, not '{}'", d.name),
+                "Give a name such as \"tip\"; it names the history columns <target>.<name>.ux, .uy");
+      m.prefix = s.dotted(fmt::format("monitor.{}", d.name));
+      if (const auto [it, added] = lines.emplace(d.name, d.where.line); !added)
+        fail_at(m, "name",
+                fmt::format("'{}' names two monitors of {} (the other at line {})", d.name, s.header,
+                            it->second),
+                "Give each [[target.monitor]] of a target a unique name");
+      d.at = vec2(m, "at", std::nullopt, "m", "[0.0, 0.0]");
+      monitors.push_back(std::move(d));
+    }
+    return monitors;
+  }
+
+  void read_rigid_body(const Scope& s, TargetDef& t) const {
+    t.mount = choice(s, "mount", std::nullopt, {"hinged", "springs", "free"});
+    t.shape = choice(s, "shape", t.shape, {"rectangle", "polygon"});
+    // Keys that do not apply to the shape or the mount are errors.
+    auto not_for = [&](std::initializer_list<std::string_view> keys, const std::string& what,
+                       const std::string& fix) {
+      for (std::string_view key : keys)
+        if (s.get(key)) fail_at(s, key, fmt::format("is not used by {}", what), fix);
+    };
+    const bool rectangle = t.shape == "rectangle";
+    if (rectangle) {
+      not_for({"outline"}, "a rigid_body of shape \"rectangle\" (it takes center, size and angle)",
+              "Remove it, or set shape = \"polygon\"");
+      t.center = vec2(s, "center", std::nullopt, "m", "[0.0, -0.005]");
+      t.size = vec2(s, "size", std::nullopt, "m", "[0.3, 0.01]");
+      if (!(t.size.x > 0.0 && t.size.y > 0.0))
+        fail_at(s, "size", fmt::format("must be positive (length, thickness) in m, not {}", show(*s.get("size"))),
+                "Set size = [length, thickness], e.g. size = [0.3, 0.01]");
+      t.angle = number(s, "angle", t.angle, Range{}, "rad", "0.0");
+    } else {
+      not_for({"center", "size", "angle"}, "a rigid_body of shape \"polygon\" (it takes outline)",
+              "Remove it, or set shape = \"rectangle\"");
+      t.outline = points(s, "outline", 1, "m", "[[0.0, 0.0], [0.3, 0.0], [0.3, -0.01]]");
+      if (t.outline.size() < 3)
+        fail_at(s, "outline", fmt::format("has {} corners; a polygon needs at least 3", t.outline.size()),
+                "Give at least 3 corners, e.g. outline = [[0.0, 0.0], [0.3, 0.0], [0.3, -0.01]]");
+    }
+    if (s.get("density") && s.get("mass"))
+      fail_at(s, "mass", "and density are both given; the mass is density times area",
+              "Give one of them: remove mass or density");
+    if (s.get("mass"))
+      t.mass = number(s, "mass", std::nullopt, kPositive, "kg/m", "8.1");
+    else
+      t.density = number(s, "density", std::nullopt, kPositive, "kg/m^3", "2700.0");
+    if (s.get("inertia")) t.inertia = number(s, "inertia", std::nullopt, kPositive, "kg m^2/m", "0.06");
+    t.initial_rotation = number(s, "initial_rotation", t.initial_rotation, Range{}, "rad", "0.0");
+    t.initial_angular_velocity =
+        number(s, "initial_angular_velocity", t.initial_angular_velocity, Range{}, "rad/s", "0.0");
+    const std::string mount = fmt::format("a rigid_body of mount \"{}\"", t.mount);
+    if (t.mount == "hinged") {
+      not_for({"kx", "ky", "cx", "cy", "lock_x", "lock_y", "lock_rotation", "initial_displacement",
+               "initial_velocity"},
+              mount + " (it takes hinge, rotational_stiffness, rotational_damping, "
+                      "initial_rotation and initial_angular_velocity)",
+              "Remove it, or set mount = \"springs\"");
+      t.hinge = vec2(s, "hinge", std::nullopt, "m", "[0.0, 0.0]");
+    } else {
+      not_for({"hinge"}, mount + " (only a hinged body has a hinge)",
+              "Remove it, or set mount = \"hinged\"");
+      if (t.mount == "free")
+        not_for({"rotational_stiffness", "rotational_damping", "kx", "ky", "cx", "cy", "lock_x",
+                 "lock_y", "lock_rotation"},
+                mount + " (no spring holds it)", "Remove it, or set mount = \"springs\"");
+      t.initial_displacement = vec2(s, "initial_displacement", t.initial_displacement, "m", "[0.0, 0.0]");
+      t.initial_velocity = vec2(s, "initial_velocity", t.initial_velocity, "m/s", "[0.0, 0.0]");
+    }
+    if (t.mount == "springs") {
+      t.kx = number(s, "kx", t.kx, kNonNegative, "N/m per m", "1.0e5");
+      t.ky = number(s, "ky", t.ky, kNonNegative, "N/m per m", "1.0e5");
+      t.cx = number(s, "cx", t.cx, kNonNegative, "N s/m per m", "100.0");
+      t.cy = number(s, "cy", t.cy, kNonNegative, "N s/m per m", "100.0");
+      t.lock_x = boolean(s, "lock_x", t.lock_x);
+      t.lock_y = boolean(s, "lock_y", t.lock_y);
+      if (s.get("lock_rotation")) t.lock_rotation = boolean(s, "lock_rotation", true);
+      const bool rotation_locked = t.lock_rotation.value_or(true);
+      if (t.lock_x && t.lock_y && rotation_locked)
+        fail_at(s, s.get("lock_rotation") ? "lock_rotation" : "lock_y",
+                "locks the last free motion: lock_x, lock_y and lock_rotation (default true) are all "
+                "true, so nothing could move",
+                "Unlock one of them, e.g. lock_y = false");
+      for (auto [lock, k, c] : {std::tuple{t.lock_x, "kx", "cx"}, std::tuple{t.lock_y, "ky", "cy"}})
+        for (std::string_view key : {k, c})
+          if (lock && s.get(key))
+            fail_at(s, key, fmt::format("does not apply: the motion is locked ({} = true)",
+                                        key[1] == 'x' ? "lock_x" : "lock_y"),
+                    "Remove it, or unlock that motion");
+      if (rotation_locked)
+        for (std::string_view key : {"rotational_stiffness", "rotational_damping"})
+          if (s.get(key))
+            fail_at(s, key, "does not apply: the rotation is locked (lock_rotation defaults to true)",
+                    "Remove it, or set lock_rotation = false");
+    }
+    if (t.mount != "free") {
+      t.rotational_stiffness =
+          number(s, "rotational_stiffness", t.rotational_stiffness, kNonNegative, "N m/rad per m", "1.0e4");
+      t.rotational_damping =
+          number(s, "rotational_damping", t.rotational_damping, kNonNegative, "N m s/rad per m", "1.0");
+    }
+  }
+
+  void read_elastic_beam(const Scope& s, TargetDef& t) const {
+    t.start = vec2(s, "start", std::nullopt, "m", "[-0.4, 0.0]");
+    t.end = vec2(s, "end", std::nullopt, "m", "[0.4, 0.0]");
+    if (t.start.x == t.end.x && t.start.y == t.end.y)
+      fail_at(s, "end", "is the same point as start", "Give the beam two distinct ends");
+    const double length = norm(t.end - t.start);
+    t.thickness = number(s, "thickness", std::nullopt, kPositive, "m", "0.00635");
+    if (!(t.thickness < length))
+      fail_at(s, "thickness",
+              fmt::format("must be below the beam's length {} m (start to end), not {}", length, t.thickness),
+              "Give the beam's thickness, normal to start -> end, e.g. thickness = 0.00635");
+    t.density = number(s, "density", std::nullopt, kPositive, "kg/m^3", "2700.0");
+    t.youngs_modulus = number(s, "youngs_modulus", std::nullopt, kPositive, "Pa", "69.0e9");
+    t.poisson_ratio =
+        number(s, "poisson_ratio", t.poisson_ratio, Range{-1.0, 0.5, true, true}, "", "0.3");
+    t.plane_strain = boolean(s, "plane_strain", t.plane_strain);
+    t.elements = integer(s, "elements", t.elements, 1, "20");
+    t.start_condition = choice(s, "start_condition", t.start_condition, {"clamped", "pinned", "free"});
+    t.end_condition = choice(s, "end_condition", t.end_condition, {"clamped", "pinned", "free"});
+    if (t.start_condition == "free" && t.end_condition == "free")
+      fail_at(s, s.get("end_condition") ? "end_condition" : "start_condition",
+              "leaves the beam free at both ends: nothing holds it",
+              "Hold one end, e.g. start_condition = \"clamped\"");
+    if (t.start_condition == "clamped" && t.end_condition == "clamped" && t.elements < 2)
+      fail_at(s, "elements", "must be >= 2 for a beam clamped at both ends (one element has no free dof)",
+              "Set e.g. elements = 20");
+    t.rayleigh_alpha = number(s, "rayleigh_alpha", t.rayleigh_alpha, kNonNegative, "1/s", "0.0");
+    t.rayleigh_beta = number(s, "rayleigh_beta", t.rayleigh_beta, kNonNegative, "s", "0.0");
+  }
+
+  /// A trial construction of a moving target: what its own checks reject (an outline that
+  /// crosses itself, too many wall nodes) becomes an InputError at the key it names.
+  void try_build(const Scope& s, const CaseDef& def, const TargetDef& t) const {
+    try {
+      build_target(t, def.fluid.spacing, def.fluid.gravity);
+    } catch (const std::invalid_argument& error) {
+      const std::string what = error.what();
+      const std::size_t colon = what.find("': ");
+      std::string field;
+      if (colon != std::string::npos) {
+        const std::size_t begin = colon + 3;
+        field = what.substr(begin, what.find_first_of(" ,[.", begin) - begin);
+      }
+      if (field == "monitors") field = "monitor";
+      const bool known = has_key(*find_table("target"), field);
+      fail(known && s.get(field) ? s.get(field) : s.anchor, known ? s.dotted(field) : s.prefix,
+           fmt::format("is not a valid {}: {}", t.type, what),
+           fmt::format("Check {} against the {} keys in the README's case-file format",
+                       known ? field : "the target", t.type));
     }
   }
 
@@ -745,8 +984,8 @@ CaseDef read_case_text(const std::string& text, const std::string& source,
 // ---------------------------------------------------------------------------------------------
 // Geometry, for resolve_case.
 
-/// A target's wall as a polyline, m: a plate's two ends, or a leading edge's wall nodes
-/// (closed), built by the target itself.
+/// A target's wall as a polyline, m: a plate's two ends, or the wall nodes at rest of any other
+/// target (a closed outline), built by the target itself.
 struct Outline {
   std::vector<Vec2> points;
   bool closed = false;
@@ -756,9 +995,9 @@ struct Outline {
 };
 
 /// @pre t was read (and so checked) by the Reader; h is the fluid spacing, m.
-Outline outline_of(const TargetDef& t, double h) {
+Outline outline_of(const TargetDef& t, double h, Vec2 g) {
   if (t.type == "rigid_plate") return {{t.start, t.end}, false};
-  const structure::WallGeometry w = structure::RigidLeadingEdge(leading_edge_def(t, h)).wall();
+  const structure::WallGeometry w = build_target(t, h, g)->wall();
   Outline o;
   o.closed = w.closed;
   for (std::size_t i = 0; i < w.x.size(); ++i) o.points.push_back({w.x[i], w.y[i]});
@@ -767,7 +1006,7 @@ Outline outline_of(const TargetDef& t, double h) {
 
 std::vector<Outline> outlines_of(const CaseDef& def) {
   std::vector<Outline> out;
-  for (const TargetDef& t : def.targets) out.push_back(outline_of(t, def.fluid.spacing));
+  for (const TargetDef& t : def.targets) out.push_back(outline_of(t, def.fluid.spacing, def.fluid.gravity));
   return out;
 }
 
@@ -945,8 +1184,10 @@ CaseDef resolve_case(CaseDef def) {
                                    d, t->name, 2.0 * def.fluid.spacing),
                        "Put the probe on the target's wall");
   }
-  for (TargetDef& t : def.targets)
+  for (TargetDef& t : def.targets) {
     if (!t.node_spacing) t.node_spacing = def.fluid.spacing;
+    if (t.moves() && !t.gravity) t.gravity = def.fluid.gravity;
+  }
 
   double u0 = 0.0;
   for (const BodyDef& b : def.bodies) u0 = std::max(u0, norm(b.velocity));
@@ -1026,6 +1267,9 @@ std::string to_toml(const CaseDef& def) {
   s += "\n[output]\n";
   line("vtk_interval", num(def.output.vtk_interval), "s");
   line("progress", def.output.progress ? "true" : "false");
+  line("render", def.output.render ? "true" : "false");
+  line("render_field", quoted(def.output.render_field), "pressure, velocity or fragment");
+  line("render_every", fmt::format("{}", def.output.render_every), "every N-th VTK frame");
   for (const BodyDef& b : def.bodies) {
     s += "\n[[body]]\n";
     line("name", quoted(b.name));
@@ -1045,20 +1289,74 @@ std::string to_toml(const CaseDef& def) {
     s += "\n[[target]]\n";
     line("name", quoted(t.name));
     line("type", quoted(t.type));
+    auto points = [](const std::vector<Vec2>& ps) {
+      std::vector<std::string> v;
+      for (const Vec2 p : ps) v.push_back(vec(p));
+      return fmt::format("[{}]", fmt::join(v, ", "));
+    };
     if (t.type == "rigid_plate") {
       line("start", vec(t.start), "m");
       line("end", vec(t.end), "m");
-    } else {
-      auto points = [](const std::vector<Vec2>& ps) {
-        std::vector<std::string> v;
-        for (const Vec2 p : ps) v.push_back(vec(p));
-        return fmt::format("[{}]", fmt::join(v, ", "));
-      };
+    } else if (t.type == "rigid_leading_edge") {
       line("nose", points(t.nose), "m, B-spline control points");
       line("degree", fmt::format("{}", t.degree));
       line("straight", points(t.straight), "m, nose end -> these -> nose start");
+    } else if (t.type == "rigid_body") {
+      line("mount", quoted(t.mount));
+      line("shape", quoted(t.shape));
+      if (t.shape == "rectangle") {
+        line("center", vec(t.center), "m");
+        line("size", vec(t.size), "m, length and thickness");
+        line("angle", num(t.angle), "rad");
+      } else {
+        line("outline", points(t.outline), "m");
+      }
+      if (t.mass)
+        line("mass", num(*t.mass), "kg/m");
+      else
+        line("density", num(t.density.value_or(0.0)), "kg/m^3");
+      if (t.inertia) line("inertia", num(*t.inertia), "kg m^2/m, about the centre of mass");
+      if (t.mount == "hinged") line("hinge", vec(t.hinge.value_or(Vec2{})), "m");
+      if (t.mount == "hinged" || (t.mount == "springs" && !t.lock_rotation.value_or(true))) {
+        line("rotational_stiffness", num(t.rotational_stiffness), "N m/rad per m");
+        line("rotational_damping", num(t.rotational_damping), "N m s/rad per m");
+      }
+      if (t.mount == "springs") {
+        if (!t.lock_x) line("kx", num(t.kx), "N/m per m");
+        if (!t.lock_y) line("ky", num(t.ky), "N/m per m");
+        if (!t.lock_x) line("cx", num(t.cx), "N s/m per m");
+        if (!t.lock_y) line("cy", num(t.cy), "N s/m per m");
+        line("lock_x", t.lock_x ? "true" : "false");
+        line("lock_y", t.lock_y ? "true" : "false");
+        if (t.lock_rotation) line("lock_rotation", *t.lock_rotation ? "true" : "false");
+      }
+      line("initial_rotation", num(t.initial_rotation), "rad");
+      line("initial_angular_velocity", num(t.initial_angular_velocity), "rad/s");
+      if (t.mount != "hinged") {
+        line("initial_displacement", vec(t.initial_displacement), "m");
+        line("initial_velocity", vec(t.initial_velocity), "m/s");
+      }
+    } else {
+      line("start", vec(t.start), "m");
+      line("end", vec(t.end), "m");
+      line("thickness", num(t.thickness), "m");
+      line("density", num(t.density.value_or(0.0)), "kg/m^3");
+      line("youngs_modulus", num(t.youngs_modulus), "Pa");
+      line("poisson_ratio", num(t.poisson_ratio));
+      line("plane_strain", t.plane_strain ? "true" : "false");
+      line("elements", fmt::format("{}", t.elements));
+      line("start_condition", quoted(t.start_condition));
+      line("end_condition", quoted(t.end_condition));
+      line("rayleigh_alpha", num(t.rayleigh_alpha), "1/s");
+      line("rayleigh_beta", num(t.rayleigh_beta), "s");
     }
+    if (t.gravity) line("gravity", vec(*t.gravity), "m/s^2");
     if (t.node_spacing) line("node_spacing", num(*t.node_spacing), "m");
+    for (const MonitorDef& m : t.monitors) {
+      s += "\n[[target.monitor]]\n";
+      line("name", quoted(m.name));
+      line("at", vec(m.at), "m");
+    }
   }
   for (const ProbeDef& p : def.probes) {
     s += "\n[[probe]]\n";
