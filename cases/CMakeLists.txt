@@ -3,9 +3,10 @@ file(GLOB GANNET_CASES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 list(REMOVE_ITEM GANNET_CASES_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 
 # The default case of `gannet run` is compiled in, so the binary runs it from anywhere.
-set(GANNET_DEFAULT_CASE ${CMAKE_CURRENT_SOURCE_DIR}/jet_plate.toml)
+set(GANNET_DEFAULT_CASE ${CMAKE_CURRENT_SOURCE_DIR}/bird_leading_edge.toml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GANNET_DEFAULT_CASE})
 file(READ ${GANNET_DEFAULT_CASE} GANNET_DEFAULT_CASE_TEXT)
+get_filename_component(GANNET_DEFAULT_CASE_NAME ${GANNET_DEFAULT_CASE} NAME)
 configure_file(default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cases/default_case.hpp @ONLY)
 
 add_library(gannet_cases STATIC ${GANNET_CASES_SOURCES})
@@ -17,14 +18,16 @@ add_executable(gannet main.cpp)
 target_link_libraries(gannet PRIVATE gannet_cases CLI11::CLI11 gannet_warnings)
 target_compile_definitions(gannet PRIVATE GANNET_VERSION="${PROJECT_VERSION}")
 
-# gannet validate (cases/validate*.cpp). The bird cases it runs and the planar-jet reference it
+# gannet validate (cases/validate*.cpp). The jet and bird cases it runs and the planar-jet reference it
 # compares with are compiled in, like the default case, so that it runs from any folder. Its plot
 # scripts stay in the source tree (postproc/plots/; GANNET_PLOTS_DIR overrides at run time). The
 # git commit for its report is read at every build (cases/validate_commit.cmake).
-set(GANNET_VALIDATE_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_hemi.toml
+set(GANNET_VALIDATE_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/jet_plate.toml
+  ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_hemi.toml
   ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_flat.toml
   ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GANNET_VALIDATE_INPUTS})
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/jet_plate.toml GANNET_VALIDATE_JET_TEXT)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_hemi.toml GANNET_VALIDATE_HEMI_TEXT)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_flat.toml GANNET_VALIDATE_FLAT_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv GANNET_VALIDATE_PROFILE_TEXT)

@@ -15,6 +15,7 @@
 #include "postproc/fragment_tracker.hpp"
 #include "postproc/history.hpp"
 #include "postproc/profile.hpp"
+#include "postproc/render.hpp"
 #include "postproc/vtk_output.hpp"
 
 namespace gannet::cases {
@@ -287,6 +288,15 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
     return kExitNumerical;
   }
   sim->finalize();
+  if (def.output.render) {
+    postproc::RenderOptions ro;
+    ro.run_dir = out_dir;
+    ro.field = postproc::parse_render_field(def.output.render_field);
+    ro.every = static_cast<std::size_t>(def.output.render_every);
+    const postproc::RenderResult r = postproc::render_run(ro);
+    std::fprintf(stderr, "gannet: rendered %zu frame(s) into %s%s\n", r.frames, (out_dir / "render").string().c_str(),
+                 r.animation.empty() ? "" : (", animation " + r.animation.string()).c_str());
+  }
   std::fprintf(stderr, "gannet: %s done: %ld steps to t = %.6g s, %zu particles put back across a wall; results in %s\n",
                def.name.c_str(), sim->steps(), sim->time(), output.penetrations(), out_dir.string().c_str());
   return kExitSuccess;

@@ -16,7 +16,6 @@
 #include <thread>
 
 #include "cases/case_reader.hpp"
-#include "cases/default_case.hpp"
 #include "cases/scenario.hpp"
 #include "cases/validate_build.hpp"
 #include "cases/validate_commit.hpp"
@@ -70,7 +69,7 @@ const std::vector<std::string>& case_names() {
 }
 
 const char* case_text(const std::string& name) {
-  if (name == kJetCase) return kDefaultCaseText;
+  if (name == kJetCase) return kJetCaseText;
   if (name == kHemiCase) return kBirdHemiCaseText;
   return kBirdFlatCaseText;
 }

@@ -20,6 +20,17 @@
 namespace gannet::cases {
 namespace {
 
+/// cases/jet_plate.toml from the source tree: the case most of these tests vary.
+const std::string& jet_text() {
+  static const std::string text = [] {
+    std::ifstream in(std::filesystem::path(GANNET_SOURCE_DIR) / "cases" / "jet_plate.toml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }();
+  return text;
+}
+
 namespace fs = std::filesystem;
 
 // A valid case; the bad ones below replace one of its lines, so line numbers are known.
@@ -319,10 +330,10 @@ TEST_F(CaseReader, StillAutoWithoutMotionIsAnError) {
 
 // ---- Good input ----
 
-TEST_F(CaseReader, DefaultCaseResolves) {
+TEST_F(CaseReader, JetCaseResolves) {
   // Reference: dt = h/(3 u0) (Cerquaglia et al. 2017, sec. 3) with h = 1 mm, u0 = 10 m/s;
   // end = (gap + 1.2 H)/u0 with the 1 mm clearance and H = 0.1 m. Tolerance: round-off, 1e-12.
-  const CaseDef def = resolve_case(read_case_string(kDefaultCaseText, "<default>", {}));
+  const CaseDef def = resolve_case(read_case_string(jet_text(), "jet_plate.toml", {}));
   EXPECT_EQ(def.name, "jet_plate");
   EXPECT_LT(rel_diff(*def.time.dt, 1.0e-3 / 30.0), 1e-12);
   EXPECT_LT(rel_diff(*def.time.end, (0.001 + 1.2 * 0.1) / 10.0), 1e-12);
@@ -342,9 +353,11 @@ TEST_F(CaseReader, DefaultCaseResolves) {
 }
 
 TEST_F(CaseReader, DefaultCaseFileMatchesCompiledIn) {
-  // cases/jet_plate.toml, read from the source tree, is the compiled-in default case.
+  // cases/bird_leading_edge.toml, read from the source tree, is the compiled-in default case.
   const CaseDef from_file =
-      read_case_file(fs::path(GANNET_SOURCE_DIR) / "cases" / "jet_plate.toml", {});
+      read_case_file(fs::path(GANNET_SOURCE_DIR) / "cases" / "bird_leading_edge.toml", {});
+  EXPECT_EQ(from_file.name, "bird_leading_edge");
+  EXPECT_TRUE(from_file.output.render);
   const CaseDef built_in = read_case_string(kDefaultCaseText, "<default>", {});
   EXPECT_EQ(to_toml(from_file).substr(to_toml(from_file).find('\n')),
             to_toml(built_in).substr(to_toml(built_in).find('\n')));
@@ -353,7 +366,7 @@ TEST_F(CaseReader, DefaultCaseFileMatchesCompiledIn) {
 TEST_F(CaseReader, VelocityOverrideChangesDtAndEnd) {
   // At 100 m/s: dt = h/(3*100), end = (0.001 + 0.12)/100 (same references as above).
   const CaseDef def =
-      resolve_case(read_case_string(kDefaultCaseText, "<default>", {"body.jet.velocity=[0,-100]"}));
+      resolve_case(read_case_string(jet_text(), "jet_plate.toml", {"body.jet.velocity=[0,-100]"}));
   EXPECT_LT(rel_diff(*def.time.dt, 1.0e-3 / 300.0), 1e-12);
   EXPECT_LT(rel_diff(*def.time.end, (0.001 + 1.2 * 0.1) / 100.0), 1e-12);
   EXPECT_EQ(def.fluid.scaling_velocity, 100.0);
@@ -460,7 +473,7 @@ TEST_F(CaseReader, ToTomlRoundTripsExactly) {
                                             "body.jet.center=[1e-20, 0.05100000000000001]",
                                             "output.progress=false",
                                             "target.plate.node_spacing=7e-4"};
-  const CaseDef raw = read_case_string(kDefaultCaseText, "<default>", awkward);
+  const CaseDef raw = read_case_string(jet_text(), "jet_plate.toml", awkward);
   const CaseDef resolved = resolve_case(raw);
   for (const CaseDef* def : {&raw, &resolved}) {
     const std::string text = to_toml(*def);
@@ -624,7 +637,7 @@ TEST_F(CaseReader, BodyOverlappingLeadingEdgeIsAnError) {
 
 TEST_F(CaseReader, ResolveIsIdempotent) {
   // Resolving a resolved case changes nothing.
-  const CaseDef once = resolve_case(read_case_string(kDefaultCaseText, "<default>", {}));
+  const CaseDef once = resolve_case(read_case_string(jet_text(), "jet_plate.toml", {}));
   expect_same(resolve_case(once), once);
 }
 

@@ -76,10 +76,10 @@ TEST_F(Cli, BadCaseExitsWith2AndNamesFileLineKey) {
 }
 
 TEST_F(Cli, BadSetExitsWith2) {
-  // A --set naming a body that does not exist: exit 2.
-  const Result r = gannet("run --set 'body.bird.velocity=[0,-100]'");
+  // A --set naming a body that does not exist (the default case's body is 'bird'): exit 2.
+  const Result r = gannet("run --set 'body.jet.velocity=[0,-100]'");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "no body named 'bird'"));
+  EXPECT_TRUE(contains(r.output, "no body named 'jet'"));
 }
 
 TEST_F(Cli, UnwritableOutExitsWith2) {
