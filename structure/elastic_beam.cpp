@@ -112,7 +112,6 @@ ElasticBeam::ElasticBeam(const ElasticBeamDef& def) : def_(def) {
   validate(def);
   length_ = norm(def.end - def.start);
   axis_ = (1.0 / length_) * (def.end - def.start);
-  normal_ = {-axis_.y, axis_.x};
   element_length_ = length_ / def.elements;
   const double modulus = def.plane_strain
                              ? def.youngs_modulus / (1.0 - def.poisson_ratio * def.poisson_ratio)

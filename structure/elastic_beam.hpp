@@ -48,13 +48,13 @@ struct ElasticBeamDef {
   std::string name = "beam";  ///< non-empty
   Vec2 start{0.0, 0.0};       ///< the axis' first end in the reference configuration, m
   Vec2 end{1.0, 0.0};         ///< its second end, m; != start
-  double thickness =
-      0.02;  ///< m, > 0 and below the length; A = thickness, I = thickness^3/12 per m of depth
+  /// m, > 0 and below the length; per metre of depth A = thickness, I = thickness^3/12
+  double thickness = 0.02;
   double density = 2700.0;       ///< kg/m^3, > 0
   double youngs_modulus = 70e9;  ///< E, Pa, > 0
   double poisson_ratio = 0.33;   ///< nu, in (-1, 0.5); used only with plane_strain
-  bool plane_strain =
-      false;          ///< true: the plate modulus E/(1 - nu^2) (a wide plate); false: E (a beam)
+  /// true: the plate modulus E/(1 - nu^2) (a wide plate); false: E (a beam)
+  bool plane_strain = false;
   int elements = 20;  ///< beam elements along the axis, >= 1, equal lengths
   BeamEnd start_condition = BeamEnd::clamped;  ///< how `start` is held
   BeamEnd end_condition = BeamEnd::free;       ///< how `end` is held
@@ -231,7 +231,6 @@ class ElasticBeam final : public Target {
   double length_ = 0.0;           // m
   double element_length_ = 0.0;   // m
   Vec2 axis_{1.0, 0.0};           // unit, start -> end
-  Vec2 normal_{0.0, 1.0};         // unit, the left of axis_
   double section_ea_ = 0.0;       // N/m
   double section_ei_ = 0.0;       // N m
   double mass_per_length_ = 0.0;  // kg/m^2

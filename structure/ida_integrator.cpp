@@ -191,8 +191,8 @@ IdaIntegrator::IdaIntegrator(std::size_t size, Residual residual, Jacobian jacob
   m.jacobian = std::move(jacobian);
   m.t = t0;
   const auto length = static_cast<sunindextype>(size);
-  m.check(SUNContext_Create(nullptr, &m.context),
-          "SUNContext_Create");  // SUNDIALS 6: NULL communicator
+  // SUNDIALS 6 takes a NULL communicator here (7 takes SUN_COMM_NULL).
+  m.check(SUNContext_Create(nullptr, &m.context), "SUNContext_Create");
   m.y = N_VNew_Serial(length, m.context);
   m.require(m.y, "N_VNew_Serial");
   m.yp = N_VNew_Serial(length, m.context);

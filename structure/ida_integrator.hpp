@@ -16,9 +16,9 @@ struct IdaStats {
   long steps = 0;                 ///< internal time steps taken
   long residual_evaluations = 0;  ///< calls of F for the nonlinear solves
   long jacobian_evaluations = 0;  ///< dense Jacobian evaluations (analytic or difference quotient)
-  long jacobian_residual_evaluations =
-      0;                         ///< calls of F for difference-quotient Jacobians (0 when analytic)
-  long error_test_failures = 0;  ///< steps rejected by the local error test
+  /// calls of F for difference-quotient Jacobians (0 when analytic)
+  long jacobian_residual_evaluations = 0;
+  long error_test_failures = 0;             ///< steps rejected by the local error test
   long nonlinear_iterations = 0;            ///< Newton iterations
   long nonlinear_convergence_failures = 0;  ///< steps whose Newton iteration did not converge
   long reinitialisations = 0;               ///< IDAReInit calls
@@ -42,11 +42,11 @@ class IdaIntegrator {
   using Jacobian =
       std::function<int(double t, double cj, const double* y, const double* yp, double* j)>;
 
-  /// @param size the number of unknowns, >= 1; @param jacobian empty for IDA's difference
-  /// quotients;
-  /// @param t0 the initial time, s; y0 and yp0 a consistent initial state (F(t0, y0, yp0) = 0).
-  /// @pre settings valid (else std::invalid_argument); a SUNDIALS call that fails throws
-  /// NumericalError.
+  /// @param size the number of unknowns, >= 1
+  /// @param jacobian empty for IDA's difference quotients
+  /// @param t0 the initial time, s; y0 and yp0 a consistent initial state (F(t0, y0, yp0) = 0)
+  /// @pre valid settings (else std::invalid_argument). A SUNDIALS call that fails throws
+  /// NumericalError naming it.
   IdaIntegrator(std::size_t size, Residual residual, Jacobian jacobian, const IdaSettings& settings,
                 double t0, const std::vector<double>& y0, const std::vector<double>& yp0);
   ~IdaIntegrator();

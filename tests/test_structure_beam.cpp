@@ -412,6 +412,7 @@ TEST(ElasticBeam, ClampedClampedUniformLoad) {
 TEST(ElasticBeam, LoadTransferConservesForceAndMoment) {
   // Reference: the FE nodal loads from set_loads have the wall loads' total force and moment
   // (about any point), to 1e-10 relative, in the reference state and in a large deflection.
+  // Relative to the sum of |f| (times the lever arm for moments): random loads nearly cancel.
   ElasticBeam beam(cantilever());
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> load(-1000.0, 1000.0);
@@ -425,11 +426,14 @@ TEST(ElasticBeam, LoadTransferConservesForceAndMoment) {
     const Vec2 fw = beam.total_wall_force(), fn = beam.total_nodal_force();
     EXPECT_NEAR(fn.x, fw.x, 1e-10 * scale) << state;
     EXPECT_NEAR(fn.y, fw.y, 1e-10 * scale) << state;
+    double worst = std::max(std::abs(fn.x - fw.x), std::abs(fn.y - fw.y)) / scale;
     for (Vec2 about : {Vec2{0.0, 0.0}, Vec2{0.7, -0.3}, Vec2{-2.0, 5.0}}) {
       const double mw = beam.total_wall_moment(about), mn = beam.total_nodal_moment(about);
       const double moment_scale = scale * (norm(about) + kLength);
       EXPECT_NEAR(mn, mw, 1e-10 * moment_scale) << state << " about " << about.x << ", " << about.y;
+      worst = std::max(worst, std::abs(mn - mw) / moment_scale);
     }
+    std::printf("[ measured ] load transfer (%s): worst relative mismatch %.1e\n", state, worst);
   };
   check("reference");
   load_face(beam, BeamFace::end, {0.0, -2.0 * kEI / (kLength * kLength)});
