@@ -18,19 +18,23 @@ add_executable(gannet main.cpp)
 target_link_libraries(gannet PRIVATE gannet_cases CLI11::CLI11 gannet_warnings)
 target_compile_definitions(gannet PRIVATE GANNET_VERSION="${PROJECT_VERSION}")
 
-# gannet validate (cases/validate*.cpp). The jet and bird cases it runs and the planar-jet reference it
-# compares with are compiled in, like the default case, so that it runs from any folder. Its plot
-# scripts stay in the source tree (postproc/plots/; GANNET_PLOTS_DIR overrides at run time). The
-# git commit for its report is read at every build (cases/validate_commit.cmake).
+# gannet validate (cases/validate*.cpp). The jet, bird and gate cases it runs and the planar-jet and
+# gate-tip references it compares with are compiled in, like the default case, so that it runs from
+# any folder. Its plot scripts stay in the source tree (postproc/plots/; GANNET_PLOTS_DIR overrides
+# at run time). The git commit for its report is read at every build (cases/validate_commit.cmake).
 set(GANNET_VALIDATE_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/jet_plate.toml
   ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_hemi.toml
   ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_flat.toml
-  ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv)
+  ${CMAKE_CURRENT_SOURCE_DIR}/gate_dam_break.toml
+  ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv
+  ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GANNET_VALIDATE_INPUTS})
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/jet_plate.toml GANNET_VALIDATE_JET_TEXT)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_hemi.toml GANNET_VALIDATE_HEMI_TEXT)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_flat.toml GANNET_VALIDATE_FLAT_TEXT)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/gate_dam_break.toml GANNET_VALIDATE_GATE_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv GANNET_VALIDATE_PROFILE_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv GANNET_VALIDATE_GATE_TIP_TEXT)
 set(GANNET_VALIDATE_PLOTS_DIR ${PROJECT_SOURCE_DIR}/postproc/plots)
 configure_file(validate_build.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cases/validate_build.hpp @ONLY)
 set(GANNET_VALIDATE_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/cases/validate_commit.hpp)

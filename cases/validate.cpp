@@ -55,22 +55,30 @@ constexpr double kBirdPlateauTolerance = 0.15;  ///< bird plateau within 15% of 
 constexpr double kBirdDropLevel = 0.5;          ///< the drop: p/P_s below this
 constexpr double kImpactSkip = 0.05;            ///< the impact peak's window, multiple of T
 constexpr double kWaterSoundSpeed = 1483.0;     ///< c0 of water, m/s (REFERENCE.md, Wilbeck)
+constexpr double kGatePeakXTolerance = 0.15;    ///< horizontal tip peak, of the experiment's
+constexpr double kGatePeakYTolerance = 0.25;    ///< vertical tip peak, of the experiment's
+constexpr double kGateTimeTolerance = 0.03;     ///< time of the horizontal peak, s
 
 constexpr const char* kJetCase = "jet_plate";
 constexpr const char* kHemiCase = "bird_plate_hemi";
 constexpr const char* kFlatCase = "bird_plate_flat";
+constexpr const char* kGateCase = "gate_dam_break";
+constexpr const char* kGateTipX = "gate.tip.ux";  ///< the gate tip's horizontal displacement, m
+constexpr const char* kGateTipY = "gate.tip.uy";  ///< its vertical displacement, m
+constexpr const char* kCouplingColumn = "coupling_iterations";
 constexpr const char* kCenterColumn = "center.p";  ///< the centre probe's pressure, Pa
 constexpr const char* kPlateName = "plate";
 constexpr const char* kWallProbe = "wall";
 
 const std::vector<std::string>& case_names() {
-  static const std::vector<std::string> names{kJetCase, kHemiCase, kFlatCase};
+  static const std::vector<std::string> names{kJetCase, kHemiCase, kFlatCase, kGateCase};
   return names;
 }
 
 const char* case_text(const std::string& name) {
   if (name == kJetCase) return kJetCaseText;
   if (name == kHemiCase) return kBirdHemiCaseText;
+  if (name == kGateCase) return kGateCaseText;
   return kBirdFlatCaseText;
 }
 
@@ -122,8 +130,8 @@ std::string utc_now() {
 
 /// A run of the plan: a case with its overrides, resolved, its result read back.
 struct Run {
-  std::string name;                    ///< its folder under runs/
-  std::string case_name;               ///< jet_plate, bird_plate_hemi, bird_plate_flat
+  std::string name;       ///< its folder under runs/
+  std::string case_name;  ///< jet_plate, bird_plate_hemi, bird_plate_flat, gate_dam_break
   std::vector<std::string> overrides;  ///< --set PATH=VALUE
   CaseDef def;                         ///< resolved, as the run will resolve it
   std::string key;                     ///< to_toml(def): the same key is the same run
@@ -142,7 +150,8 @@ struct Run {
   std::optional<double> t0;      ///< first contact, s
 
   double p_ref() const { return 0.5 * rho * u0 * u0; }  ///< ½ rho u0², Pa
-  double duration() const { return extent / u0; }       ///< T = H/u0 or L/u0, s
+  /// T = H/u0 or L/u0; for a body released at rest (the gate's water), the run's end time, s.
+  double duration() const { return u0 > 0.0 ? extent / u0 : def.time.end.value(); }
   double spacing() const { return def.fluid.spacing; }  ///< h, m
 };
 
@@ -163,7 +172,7 @@ class Plan {
       if (runs[i].key == run.key) return i;
     const BodyDef& body = run.def.bodies.front();
     run.u0 = norm(body.velocity);
-    run.direction = (1.0 / run.u0) * body.velocity;
+    if (run.u0 > 0.0) run.direction = (1.0 / run.u0) * body.velocity;
     run.extent = body_extent(body, run.direction);
     run.width = body_extent(body, {-run.direction.y, run.direction.x});
     run.rho = run.def.fluid.density;
@@ -248,6 +257,13 @@ void read_back(Run& run, const fs::path& out_dir) {
   try {
     run.history = read_table(run.dir / "history.csv");
     const Table& h = *run.history;
+    if (run.case_name == kGateCase) {
+      // The dam break starts at rest at t = 0: no contact to find, t0 = 0.
+      for (const char* c : {"t", "area", "kinetic_energy", kGateTipX, kGateTipY, kCouplingColumn})
+        (void)h.column(c);
+      run.t0 = 0.0;
+      return;
+    }
     for (const char* c : {"t", "area", "kinetic_energy", kCenterColumn}) (void)h.column(c);
     run.t0 = first_nonzero_time(h.column("t"), h.column(kCenterColumn));
     if (!run.t0)
@@ -631,6 +647,117 @@ class Studies {
          "birds.py"});
   }
 
+  /// The dam break through the elastic gate (Antoci et al. 2007): the gate tip's displacement
+  /// against the experiment's, and the authors' SPH shown alongside.
+  void gate(std::size_t index) {
+    const Run& r = plan_.runs[index];
+    const auto ref = parse_series(kGateTipReferenceText, "antoci2007_gate_tip.csv");
+    const auto series = [&](const char* name) -> const Series& {
+      const auto it = ref.find(name);
+      if (it == ref.end())
+        throw std::logic_error(fmt::format("antoci2007_gate_tip.csv: no series '{}'", name));
+      return it->second;
+    };
+    const Series& exp_x = series("exp_x");
+    const Series& exp_y = series("exp_y");
+    const Series& sph_x = series("sph_x");
+    const Series& sph_y = series("sph_y");
+    const Peak ex = find_peak(exp_x.t, exp_x.value), ey = find_peak(exp_y.t, exp_y.value);
+    const Peak sx = find_peak(sph_x.t, sph_x.value), sy = find_peak(sph_y.t, sph_y.value);
+
+    std::string csv = fmt::format(
+        "# gannet validate: the gate tip's displacement against time, each series less its first "
+        "value\n# x: horizontal, away from the water (+x); y: vertical (up)\n"
+        "# exp_peak_x_mm = {}\n# exp_peak_x_t_s = {}\n# exp_peak_y_mm = {}\n"
+        "# peak_x_tolerance = {}\n# peak_y_tolerance = {}\n# peak_time_tolerance_s = {}\n"
+        "series,t_s,disp_mm\n",
+        1e3 * ex.value, ex.t, 1e3 * ey.value, kGatePeakXTolerance, kGatePeakYTolerance,
+        kGateTimeTolerance);
+    for (const auto& [name, s] : ref)
+      for (std::size_t k = 0; k < s.t.size(); ++k)
+        csv += fmt::format("{},{},{}\n", name, s.t[k], 1e3 * s.value[k]);
+    res_.plots.push_back(
+        {{"gate",
+          "gate.png",
+          {"gate.csv"},
+          "The gate tip's horizontal and vertical displacement against time, gannet over the "
+          "experiment and the SPH of Antoci, Gallati and Sibilla (2007).",
+          {}},
+         "gate.py"});
+
+    const std::string source = "Antoci et al. 2007";
+    const std::string x_name = "peak horizontal tip displacement";
+    const std::string x_ref = fmt::format("experiment {:.1f} mm at {:.3f} s ({}; SPH {:.1f} mm)",
+                                          1e3 * ex.value, ex.t, source, 1e3 * sx.value);
+    const std::string x_tol = fmt::format("within {:g}%", 100 * kGatePeakXTolerance);
+    const std::string y_name = "peak vertical tip displacement";
+    const std::string y_ref = fmt::format("experiment {:.1f} mm at {:.3f} s ({}; SPH {:.1f} mm)",
+                                          1e3 * ey.value, ey.t, source, 1e3 * sy.value);
+    const std::string y_tol = fmt::format("within {:g}%", 100 * kGatePeakYTolerance);
+    const std::string t_name = "time of the horizontal peak";
+    const std::string t_ref = fmt::format("experiment {:.3f} s (SPH {:.3f} s)", ex.t, sx.t);
+    const std::string t_tol = fmt::format("within {:g} s", kGateTimeTolerance);
+    const std::string rms_name = "RMS difference of the horizontal curve";
+    const std::string rms_ref = fmt::format("experiment, at its {} sample times", exp_x.t.size());
+    const std::string it_name = "mean coupling iterations per step";
+    const std::string it_ref = fmt::format("{}, tolerance {:g}, at most {}", r.def.coupling.scheme,
+                                           r.def.coupling.tolerance, r.def.coupling.max_iterations);
+    const auto fail_all = [&](const std::string& why) {
+      write("gate.csv", csv);
+      res_.checks.push_back(not_measured("gate", x_name, x_ref, why, x_tol));
+      res_.checks.push_back(not_measured("gate", y_name, y_ref, why, y_tol));
+      res_.checks.push_back(not_measured("gate", t_name, t_ref, why, t_tol));
+      res_.checks.push_back(reported("gate", rms_name, rms_ref, "not measured: " + why));
+      res_.checks.push_back(reported("gate", it_name, it_ref, "not measured: " + why));
+    };
+    if (!usable(r)) return fail_all(r.problem);
+    try {
+      const Table& h = *r.history;
+      const auto& t = h.column("t");
+      const std::vector<double> ux = offset_from_first(h.column(kGateTipX));
+      const std::vector<double> uy = offset_from_first(h.column(kGateTipY));
+      for (std::size_t k = 0; k < t.size(); ++k)
+        csv +=
+            fmt::format("gannet_x,{},{}\ngannet_y,{},{}\n", t[k], 1e3 * ux[k], t[k], 1e3 * uy[k]);
+      write("gate.csv", csv);
+      const Peak gx = find_peak(t, ux), gy = find_peak(t, uy);
+      const double rx = gx.value / ex.value, ry = gy.value / ey.value;
+      res_.checks.push_back(checked(
+          "gate", x_name, x_ref,
+          fmt::format("{:.1f} mm ({}) at {:.3f} s", 1e3 * gx.value, signed_percent(rx - 1.0), gx.t),
+          x_tol, std::abs(rx - 1.0) <= kGatePeakXTolerance));
+      res_.checks.push_back(checked(
+          "gate", y_name, y_ref,
+          fmt::format("{:.1f} mm ({}) at {:.3f} s", 1e3 * gy.value, signed_percent(ry - 1.0), gy.t),
+          y_tol, std::abs(ry - 1.0) <= kGatePeakYTolerance));
+      res_.checks.push_back(checked("gate", t_name, t_ref,
+                                    fmt::format("{:.3f} s ({:+.3f} s)", gx.t, gx.t - ex.t), t_tol,
+                                    std::abs(gx.t - ex.t) <= kGateTimeTolerance));
+      const auto rms = rms_at_samples(t, ux, exp_x.t, exp_x.value);
+      res_.checks.push_back(
+          reported("gate", rms_name, rms_ref,
+                   rms ? fmt::format("{:.1f} mm ({:.0f}% of the experiment's peak; {} samples)",
+                                     1e3 * rms->value, 100 * rms->value / ex.value, rms->samples)
+                       : std::string("no experimental sample inside the run")));
+      // Mean over the steps: the rows after the initial state (step 0), where there is one.
+      const auto& it = h.column(kCouplingColumn);
+      const std::vector<double>* step = h.has("step") ? &h.column("step") : nullptr;
+      double sum = 0.0;
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < it.size(); ++k)
+        if (!step || (*step)[k] > 0.0) sum += it[k], ++n;
+      res_.checks.push_back(
+          reported("gate", it_name, it_ref,
+                   n ? fmt::format("{:.2f} ({} steps)", sum / static_cast<double>(n), n)
+                     : std::string("no steps")));
+    } catch (const std::exception& e) {
+      res_.checks.erase(std::remove_if(res_.checks.begin(), res_.checks.end(),
+                                       [](const Check& c) { return c.study == "gate"; }),
+                        res_.checks.end());
+      fail_all(e.what());
+    }
+  }
+
   /// Bookkeeping of every run: it completes, its area, its momentum, and the energy plot.
   void bookkeeping() {
     std::string csv = fmt::format(
@@ -658,7 +785,7 @@ class Studies {
                                     signed_percent(drift) + " (largest)",
                                     fmt::format("within {:g}%", 100 * kAreaTolerance),
                                     std::abs(drift) <= kAreaTolerance));
-      momentum(r);
+      if (r.u0 > 0.0) momentum(r);  // the gate's water starts at rest: no momentum to balance
     }
     write("bookkeeping.csv", csv);
     res_.plots.push_back(
@@ -839,18 +966,31 @@ std::vector<std::string> notes(bool quick) {
       "`--set` overrides and `output.vtk_interval=0` (the first and last VTK frames only); "
       "a run that exits non-zero or crashes fails the check `run ... completes`, and every "
       "check that needs it is FAIL, not measured."};
+  n.push_back(
+      "**Gate**: cases/gate_dam_break.toml, the dam break through an elastic rubber gate of "
+      "Antoci, Gallati and Sibilla (2007), against their experiment and SPH "
+      "(tests/data/antoci2007_gate_tip.csv). The tip's displacement is `gate.tip.ux` "
+      "(horizontal, away from the water) and `gate.tip.uy` (vertical), each less its first "
+      "value, as is each reference series (their first samples carry a digitiser offset). "
+      "The peaks are the largest samples. Tolerances: the horizontal peak within 15% and its "
+      "time within 0.03 s of the experiment's, the vertical peak, a smaller quantity read "
+      "less precisely from the figure, within 25%. The RMS difference of the horizontal curve "
+      "is taken at the experiment's sample times, gannet interpolated linearly; it and the "
+      "mean coupling iterations per step (`coupling_iterations`, steps after the initial row) "
+      "are reported only. No momentum balance: the water starts at rest; T of the "
+      "bookkeeping plot is the run's end, 0.4 s.");
   if (quick)
     n.push_back(
         "**--quick**: speeds 10 and 100 m/s, convergence with h = L/10 and L/20 only, "
-        "the profile from the 10 m/s run, no birds.");
+        "the profile from the 10 m/s run, no birds, no gate.");
   return n;
 }
 
 }  // namespace
 
 const std::vector<std::string>& study_names() {
-  static const std::vector<std::string> names{"speed", "similarity", "convergence", "profile",
-                                              "birds"};
+  static const std::vector<std::string> names{"speed",   "similarity", "convergence",
+                                              "profile", "birds",      "gate"};
   return names;
 }
 
@@ -865,7 +1005,7 @@ std::vector<std::string> select_studies(const std::vector<std::string>& names, b
   std::vector<std::string> selected;
   for (const auto& s : all) {
     const bool named = std::find(names.begin(), names.end(), s) != names.end();
-    if (names.empty() ? !(quick && s == "birds") : named) selected.push_back(s);
+    if (names.empty() ? !(quick && (s == "birds" || s == "gate")) : named) selected.push_back(s);
   }
   return selected;
 }
@@ -898,7 +1038,7 @@ int validate(const ValidateOptions& options) {
   const std::vector<double>& speeds = options.quick ? kQuickSpeeds : kSpeeds;
   const std::vector<int>& spacings = options.quick ? kQuickSpacings : kSpacings;
   std::vector<std::size_t> speed_runs, convergence_runs;
-  std::optional<std::size_t> profile_run, hemi_run, flat_run;
+  std::optional<std::size_t> profile_run, hemi_run, flat_run, gate_run;
   if (wants("speed") || wants("similarity"))
     for (double u0 : speeds) speed_runs.push_back(add_jet(plan, u0, kSpacing, std::nullopt));
   if (wants("convergence")) {
@@ -913,6 +1053,7 @@ int validate(const ValidateOptions& options) {
     hemi_run = plan.add(kHemiCase, kHemiCase, {"output.vtk_interval=0"});
     flat_run = plan.add(kFlatCase, kFlatCase, {"output.vtk_interval=0"});
   }
+  if (wants("gate")) gate_run = plan.add(kGateCase, kGateCase, {"output.vtk_interval=0"});
 
   std::vector<Job> job_list;
   for (Run& r : plan.runs) {
@@ -942,6 +1083,7 @@ int validate(const ValidateOptions& options) {
   if (wants("convergence")) s.convergence(convergence_runs, spacings);
   if (wants("profile")) s.profile(*profile_run);
   if (wants("birds")) s.birds(*hemi_run, *flat_run);
+  if (wants("gate")) s.gate(*gate_run);
   s.bookkeeping();
   const std::string plots_note = make_plots(out, res.plots);
 

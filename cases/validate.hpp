@@ -9,11 +9,11 @@
 
 namespace gannet::cases::validation {
 
-/// The studies, in report order: speed, similarity, convergence, profile, birds.
+/// The studies, in report order: speed, similarity, convergence, profile, birds, gate.
 const std::vector<std::string>& study_names();
 
 /// The studies to run: `names` in report order, or, when empty, every study (with `quick`, all
-/// but birds). Throws InputError naming an unknown study and listing the known ones.
+/// but birds and gate). Throws InputError naming an unknown study and listing the known ones.
 std::vector<std::string> select_studies(const std::vector<std::string>& names, bool quick);
 
 /// What `gannet validate` is asked to do.

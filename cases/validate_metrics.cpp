@@ -200,4 +200,79 @@ std::optional<ProfileDifference> max_profile_difference(std::span<const double> 
   return best;
 }
 
+std::map<std::string, Series> parse_series(const std::string& text, const std::string& source) {
+  std::map<std::string, Series> series;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++number;
+    line = trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields = split_fields(line);
+    for (auto& f : fields) f = trim(f);
+    if (!header) {
+      if (fields != std::vector<std::string>{"series", "t", "value"})
+        throw std::runtime_error(
+            fmt::format("{}:{}: the header is '{}', not 'series,t,value'", source, number, line));
+      header = true;
+      continue;
+    }
+    if (fields.size() != 3 || fields[0].empty())
+      throw std::runtime_error(
+          fmt::format("{}:{}: {} fields, not series,t,value", source, number, fields.size()));
+    double v[2];
+    for (int c = 0; c < 2; ++c) {
+      const std::string& f = fields[1 + c];
+      char* end = nullptr;
+      errno = 0;
+      v[c] = std::strtod(f.c_str(), &end);
+      if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE)
+        throw std::runtime_error(fmt::format("{}:{}: '{}' in column '{}' is not a number", source,
+                                             number, f, c == 0 ? "t" : "value"));
+    }
+    Series& s = series[fields[0]];
+    s.t.push_back(v[0]);
+    s.value.push_back(v[1]);
+  }
+  if (!header) throw std::runtime_error(fmt::format("{}: no header line", source));
+  for (auto& [name, s] : series) s.value = offset_from_first(s.value);
+  return series;
+}
+
+std::vector<double> offset_from_first(std::span<const double> y) {
+  std::vector<double> out(y.begin(), y.end());
+  if (!out.empty()) {
+    const double first = out.front();
+    for (double& v : out) v -= first;
+  }
+  return out;
+}
+
+Peak find_peak(std::span<const double> t, std::span<const double> y) {
+  if (y.empty() || t.size() != y.size())
+    throw std::invalid_argument(
+        fmt::format("find_peak: {} times and {} values", t.size(), y.size()));
+  const auto it = std::max_element(y.begin(), y.end());
+  const std::size_t i = static_cast<std::size_t>(it - y.begin());
+  return {*it, t[i], i};
+}
+
+std::optional<SampledRms> rms_at_samples(std::span<const double> t, std::span<const double> y,
+                                         std::span<const double> t_ref,
+                                         std::span<const double> y_ref) {
+  if (t.empty()) return std::nullopt;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < t_ref.size() && i < y_ref.size(); ++i) {
+    if (!(t_ref[i] >= t.front() && t_ref[i] <= t.back())) continue;
+    const double d = interpolate(t, y, t_ref[i]) - y_ref[i];
+    sum += d * d;
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  return SampledRms{std::sqrt(sum / static_cast<double>(n)), n};
+}
+
 }  // namespace gannet::cases::validation

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -82,5 +83,44 @@ std::optional<ProfileDifference> max_profile_difference(std::span<const double> 
                                                         std::span<const double> x_ref,
                                                         std::span<const double> p_ref,
                                                         double x_max);
+
+/// One series of a reference curve: its times and values, in the file's order.
+struct Series {
+  std::vector<double> t;
+  std::vector<double> value;
+};
+
+/// Parses a reference of named series (tests/data/antoci2007_gate_tip.csv): lines starting with
+/// '#' and blank lines skipped, the header `series,t,value`, then rows `name,t,value`. Each
+/// series' first value (in file order) is subtracted from all of its values, so that every
+/// series starts at 0. Throws std::runtime_error naming `source` and the line.
+std::map<std::string, Series> parse_series(const std::string& text, const std::string& source);
+
+/// y less its first value; empty for empty y.
+std::vector<double> offset_from_first(std::span<const double> y);
+
+/// What find_peak found.
+struct Peak {
+  double value = 0.0;     ///< the largest y
+  double t = 0.0;         ///< its time (the first, when it is reached more than once)
+  std::size_t index = 0;  ///< its sample
+};
+
+/// The largest sample of y and its time. Throws std::invalid_argument when there are no
+/// samples or t and y differ in size.
+Peak find_peak(std::span<const double> t, std::span<const double> y);
+
+/// What rms_at_samples found.
+struct SampledRms {
+  double value = 0.0;       ///< sqrt(mean of (y(t_ref[i]) - y_ref[i])^2), in the unit of y
+  std::size_t samples = 0;  ///< how many reference samples were inside [t.front(), t.back()]
+};
+
+/// The RMS difference of the curve (t, y), interpolated linearly, against the reference samples
+/// (t_ref, y_ref) at the reference's own times; samples outside [t.front(), t.back()] are skipped.
+/// nullopt when none is inside.
+std::optional<SampledRms> rms_at_samples(std::span<const double> t, std::span<const double> y,
+                                         std::span<const double> t_ref,
+                                         std::span<const double> y_ref);
 
 }  // namespace gannet::cases::validation

@@ -195,6 +195,63 @@ TEST(ValidateMetrics, ParseTableReadsHistoryAndRejectsBadRows) {
   EXPECT_THROW(parse_table("", "x.csv"), std::runtime_error);
 }
 
+TEST(ValidateMetrics, ParseSeriesSubtractsEachSeriesFirstValue) {
+  // Interleaved series, comments, blanks and spaces: each series keeps its file order and
+  // starts at 0, less its own first value.
+  const auto s = parse_series(
+      "# Antoci-like\n# units: s, m\nseries,t,value\nexp_x,0.0,-0.5\nsph_x, 0.0, 2.0\n\n"
+      "exp_x,0.1,1.5\nexp_x,0.2,0.5\nsph_x,0.1,3.0\n",
+      "ref.csv");
+  ASSERT_EQ(s.size(), 2u);
+  const Series& x = s.at("exp_x");
+  EXPECT_EQ(x.t, (std::vector<double>{0.0, 0.1, 0.2}));
+  EXPECT_EQ(x.value, (std::vector<double>{0.0, 2.0, 1.0}));
+  EXPECT_EQ(s.at("sph_x").value, (std::vector<double>{0.0, 1.0}));
+  EXPECT_THROW(parse_series("name,t,value\nexp_x,0,0\n", "ref.csv"), std::runtime_error);
+  EXPECT_THROW(parse_series("series,t,value\nexp_x,0\n", "ref.csv"), std::runtime_error);
+  EXPECT_THROW(parse_series("series,t,value\nexp_x,0,abc\n", "ref.csv"), std::runtime_error);
+  EXPECT_THROW(parse_series("# only comments\n", "ref.csv"), std::runtime_error);
+  try {
+    parse_series("series,t,value\nexp_x,0,1\nexp_y,1\n", "ref.csv");
+    FAIL() << "a short row must be rejected";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("ref.csv:3"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(offset_from_first(std::vector<double>{3.0, 4.0, 1.0}),
+            (std::vector<double>{0.0, 1.0, -2.0}));
+  EXPECT_TRUE(offset_from_first(std::vector<double>{}).empty());
+}
+
+TEST(ValidateMetrics, PeakFinderFindsTheFirstLargestSample) {
+  // A damped response: its largest sample, at the first of two equal maxima.
+  std::vector<double> t, y;
+  sample(
+      0.0, 0.001, 400, [](double s) { return 0.05 * std::sin(kPi * s / 0.32); }, t, y);
+  const Peak p = find_peak(t, y);
+  EXPECT_EQ(p.index, 160u);
+  EXPECT_NEAR(p.t, 0.16, 1e-12);
+  EXPECT_NEAR(p.value, 0.05, 1e-12);
+  const Peak q =
+      find_peak(std::vector<double>{0.0, 1.0, 2.0, 3.0}, std::vector<double>{-1.0, 2.0, 2.0, 0.5});
+  EXPECT_EQ(q.index, 1u);
+  EXPECT_EQ(q.t, 1.0);
+  EXPECT_THROW(find_peak(std::vector<double>{}, std::vector<double>{}), std::invalid_argument);
+  EXPECT_THROW(find_peak(std::vector<double>{0.0}, std::vector<double>{1.0, 2.0}),
+               std::invalid_argument);
+}
+
+TEST(ValidateMetrics, RmsAtSamplesOfAShiftedCurve) {
+  // y = 2 t against y_ref = 2 t + 0.3 at the reference's times: RMS 0.3; the sample beyond the
+  // curve is skipped.
+  const std::vector<double> t{0.0, 1.0, 2.0}, y{0.0, 2.0, 4.0};
+  const auto r = rms_at_samples(t, y, std::vector<double>{0.25, 1.5, 2.0, 3.0},
+                                std::vector<double>{0.8, 3.3, 4.3, 6.3});
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->value, 0.3, 1e-12);
+  EXPECT_EQ(r->samples, 3u);
+  EXPECT_FALSE(rms_at_samples(t, y, std::vector<double>{5.0}, std::vector<double>{1.0}));
+}
+
 // ---------------------------------------------------------------------------------------------
 // The report
 
@@ -269,14 +326,17 @@ TEST(ValidateReport, ExitStatusIsOneWhenACheckFails) {
 // ---------------------------------------------------------------------------------------------
 // Studies and the command line
 
-TEST(ValidateStudies, SelectionKeepsReportOrderAndQuickDropsBirds) {
-  EXPECT_EQ(select_studies({}, false),
-            (std::vector<std::string>{"speed", "similarity", "convergence", "profile", "birds"}));
+TEST(ValidateStudies, SelectionKeepsReportOrderAndQuickDropsBirdsAndGate) {
+  EXPECT_EQ(
+      select_studies({}, false),
+      (std::vector<std::string>{"speed", "similarity", "convergence", "profile", "birds", "gate"}));
   EXPECT_EQ(select_studies({}, true),
             (std::vector<std::string>{"speed", "similarity", "convergence", "profile"}));
   EXPECT_EQ(select_studies({"profile", "speed"}, false),
             (std::vector<std::string>{"speed", "profile"}));
   EXPECT_EQ(select_studies({"birds"}, true), (std::vector<std::string>{"birds"}));  // named: run
+  EXPECT_EQ(select_studies({"gate", "profile"}, true),
+            (std::vector<std::string>{"profile", "gate"}));
   EXPECT_THROW(select_studies({"speed", "sped"}, false), gannet::InputError);
 }
 
@@ -308,7 +368,7 @@ TEST_F(ValidateCli, UnknownStudyExitsWith2AndListsTheStudies) {
   const auto [code, output] = gannet("validate speed nosuchstudy --out v");
   EXPECT_EQ(code, 2) << output;
   EXPECT_NE(output.find("unknown study 'nosuchstudy'"), std::string::npos) << output;
-  EXPECT_NE(output.find("speed, similarity, convergence, profile, birds"), std::string::npos);
+  EXPECT_NE(output.find("speed, similarity, convergence, profile, birds, gate"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "v"));  // nothing is run or written
 }
 
@@ -325,6 +385,7 @@ TEST_F(ValidateCli, BadJobsExitsWith2AndHelpExitsWith0) {
   EXPECT_EQ(code, 0);
   EXPECT_NE(output.find("--quick"), std::string::npos);
   EXPECT_NE(output.find("birds"), std::string::npos);
+  EXPECT_NE(output.find("gate"), std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -404,11 +465,11 @@ TEST(ValidateEndToEnd, FailedAndCrashedRunsAreFailsInTheReport) {
     std::ofstream(fake) << "#!/bin/sh\n" << body << "\n";
     fs::permissions(fake, fs::perms::owner_all);
     ValidateOptions o;
-    o.studies = {"profile", "birds"};
+    o.studies = {"profile", "birds", "gate"};
     o.out_dir = dir / name;
     o.jobs = 2;
     o.program = fake.string();
-    o.command = "gannet validate profile birds";
+    o.command = "gannet validate profile birds gate";
     EXPECT_EQ(validate(o), gannet::kExitFailure);
     std::ostringstream text;
     text << std::ifstream(dir / name / "report.md").rdbuf();
@@ -425,6 +486,9 @@ TEST(ValidateEndToEnd, FailedAndCrashedRunsAreFailsInTheReport) {
     EXPECT_EQ(md.find("| PASS |"), std::string::npos) << md;
     // The CSVs are written all the same, and each run has its log.
     EXPECT_TRUE(fs::exists(dir / name / "birds.csv"));
+    EXPECT_NE(md.find("| gate | peak horizontal tip displacement |"), std::string::npos) << md;
+    EXPECT_NE(md.find("not measured: run gate_dam_break failed"), std::string::npos) << md;
+    EXPECT_TRUE(fs::exists(dir / name / "gate.csv"));  // the reference series at least
     EXPECT_TRUE(fs::exists(dir / name / "runs" / "jet_u10_L20" / "run.log"));
   }
   ::unsetenv("GANNET_PYTHON");
