@@ -48,6 +48,17 @@ void check_window(std::span<const double> t, double a, double b, const char* wha
                                 what, a, b, t.front(), t.back()));
 }
 
+/// One CSV field as a number; throws std::runtime_error naming the source, line and column.
+double parse_number(const std::string& f, const std::string& source, int line, std::string_view column) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(f.c_str(), &end);
+  if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE)
+    throw std::runtime_error(
+        fmt::format("{}:{}: '{}' in column '{}' is not a number", source, line, f, column));
+  return v;
+}
+
 }  // namespace
 
 const std::vector<double>& Table::column(std::string_view name) const {
@@ -81,16 +92,8 @@ Table parse_table(const std::string& text, const std::string& source) {
     if (fields.size() != table.columns.size())
       throw std::runtime_error(fmt::format("{}:{}: {} fields, but the header has {}", source,
                                            number, fields.size(), table.columns.size()));
-    for (std::size_t c = 0; c < fields.size(); ++c) {
-      const std::string f = trim(fields[c]);
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(f.c_str(), &end);
-      if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE)
-        throw std::runtime_error(fmt::format("{}:{}: '{}' in column '{}' is not a number", source,
-                                             number, f, table.columns[c]));
-      table.data[c].push_back(v);
-    }
+    for (std::size_t c = 0; c < fields.size(); ++c)
+      table.data[c].push_back(parse_number(trim(fields[c]), source, number, table.columns[c]));
   }
   if (!header) throw std::runtime_error(fmt::format("{}: no header line", source));
   return table;
@@ -222,19 +225,9 @@ std::map<std::string, Series> parse_series(const std::string& text, const std::s
     if (fields.size() != 3 || fields[0].empty())
       throw std::runtime_error(
           fmt::format("{}:{}: {} fields, not series,t,value", source, number, fields.size()));
-    double v[2];
-    for (int c = 0; c < 2; ++c) {
-      const std::string& f = fields[1 + c];
-      char* end = nullptr;
-      errno = 0;
-      v[c] = std::strtod(f.c_str(), &end);
-      if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE)
-        throw std::runtime_error(fmt::format("{}:{}: '{}' in column '{}' is not a number", source,
-                                             number, f, c == 0 ? "t" : "value"));
-    }
     Series& s = series[fields[0]];
-    s.t.push_back(v[0]);
-    s.value.push_back(v[1]);
+    s.t.push_back(parse_number(fields[1], source, number, "t"));
+    s.value.push_back(parse_number(fields[2], source, number, "value"));
   }
   if (!header) throw std::runtime_error(fmt::format("{}: no header line", source));
   for (auto& [name, s] : series) s.value = offset_from_first(s.value);
