@@ -750,6 +750,11 @@ std::vector<Reported> ElasticBeam::report() const {
   }
   r.push_back({"kinetic_energy", kinetic_energy()});
   r.push_back({"strain_energy", strain_energy()});
+  // IDA's own step control, logged: cumulative counts since the start of the run.
+  const IdaStats stats = ida_stats();
+  r.push_back({"ida_steps", static_cast<double>(stats.steps)});
+  r.push_back({"ida_error_test_failures", static_cast<double>(stats.error_test_failures)});
+  r.push_back({"ida_newton_failures", static_cast<double>(stats.nonlinear_convergence_failures)});
   return r;
 }
 

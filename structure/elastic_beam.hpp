@@ -111,7 +111,8 @@ class ElasticBeam final : public Target {
   /// @pre save_state() was called (else std::logic_error).
   void restore_state() override;
   /// "fx", "fy" (the fluid's total force, N/m), "<monitor>.ux", "<monitor>.uy" for each monitor
-  /// (m), "kinetic_energy", "strain_energy" (J/m).
+  /// (m), "kinetic_energy", "strain_energy" (J/m), then IDA's statistics since the start:
+  /// "ida_steps", "ida_error_test_failures", "ida_newton_failures" (counts).
   std::vector<Reported> report() const override;
 
   // --- Statics ---

@@ -272,7 +272,7 @@ TEST(ElasticBeam, CantileverTipDeflection) {
     }
     // Report: the fluid force is the applied load.
     const auto r = beam.report();
-    ASSERT_EQ(r.size(), 8u);
+    ASSERT_EQ(r.size(), 11u);
     EXPECT_EQ(r[0].key, "fx");
     EXPECT_EQ(r[1].key, "fy");
     EXPECT_NEAR(r[1].value, -p, 1e-12 * p);
@@ -283,6 +283,9 @@ TEST(ElasticBeam, CantileverTipDeflection) {
     EXPECT_EQ(r[5].key, "mid.uy");
     EXPECT_EQ(r[6].key, "kinetic_energy");
     EXPECT_EQ(r[7].key, "strain_energy");
+    EXPECT_EQ(r[8].key, "ida_steps");
+    EXPECT_EQ(r[9].key, "ida_error_test_failures");
+    EXPECT_EQ(r[10].key, "ida_newton_failures");
     // Clapeyron: strain energy = half the work of the load, P |w| / 2, to 1%.
     EXPECT_LT(relative_error(r[7].value, 0.5 * p * std::abs(tip)), 0.01);
   }
