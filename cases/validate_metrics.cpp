@@ -1,6 +1,7 @@
 #include "cases/validate_metrics.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cctype>
@@ -59,6 +60,26 @@ double parse_number(const std::string& f, const std::string& source, int line, s
   return v;
 }
 
+/// Calls row(line number, trimmed fields) for every line of a CSV text that is neither blank
+/// nor a '#' comment, the header first; throws std::runtime_error when there is no line at all.
+template <class Row>
+void for_each_csv_row(const std::string& text, const std::string& source, Row&& row) {
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  bool any = false;
+  while (std::getline(in, line)) {
+    ++number;
+    line = trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields = split_fields(line);
+    for (auto& f : fields) f = trim(f);
+    row(number, fields);
+    any = true;
+  }
+  if (!any) throw std::runtime_error(fmt::format("{}: no header line", source));
+}
+
 }  // namespace
 
 const std::vector<double>& Table::column(std::string_view name) const {
@@ -74,28 +95,18 @@ bool Table::has(std::string_view name) const {
 Table parse_table(const std::string& text, const std::string& source) {
   Table table;
   table.source = source;
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++number;
-    line = trim(line);
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> fields = split_fields(line);
-    if (!header) {
-      for (auto& f : fields) table.columns.push_back(trim(f));
+  for_each_csv_row(text, source, [&](int number, const std::vector<std::string>& fields) {
+    if (table.columns.empty()) {
+      table.columns = fields;
       table.data.resize(table.columns.size());
-      header = true;
-      continue;
+      return;
     }
     if (fields.size() != table.columns.size())
       throw std::runtime_error(fmt::format("{}:{}: {} fields, but the header has {}", source,
                                            number, fields.size(), table.columns.size()));
     for (std::size_t c = 0; c < fields.size(); ++c)
-      table.data[c].push_back(parse_number(trim(fields[c]), source, number, table.columns[c]));
-  }
-  if (!header) throw std::runtime_error(fmt::format("{}: no header line", source));
+      table.data[c].push_back(parse_number(fields[c], source, number, table.columns[c]));
+  });
   return table;
 }
 
@@ -205,22 +216,14 @@ std::optional<ProfileDifference> max_profile_difference(std::span<const double> 
 
 std::map<std::string, Series> parse_series(const std::string& text, const std::string& source) {
   std::map<std::string, Series> series;
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
   bool header = false;
-  while (std::getline(in, line)) {
-    ++number;
-    line = trim(line);
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> fields = split_fields(line);
-    for (auto& f : fields) f = trim(f);
+  for_each_csv_row(text, source, [&](int number, const std::vector<std::string>& fields) {
     if (!header) {
       if (fields != std::vector<std::string>{"series", "t", "value"})
-        throw std::runtime_error(
-            fmt::format("{}:{}: the header is '{}', not 'series,t,value'", source, number, line));
+        throw std::runtime_error(fmt::format("{}:{}: the header is '{}', not 'series,t,value'",
+                                             source, number, fmt::join(fields, ",")));
       header = true;
-      continue;
+      return;
     }
     if (fields.size() != 3 || fields[0].empty())
       throw std::runtime_error(
@@ -228,8 +231,7 @@ std::map<std::string, Series> parse_series(const std::string& text, const std::s
     Series& s = series[fields[0]];
     s.t.push_back(parse_number(fields[1], source, number, "t"));
     s.value.push_back(parse_number(fields[2], source, number, "value"));
-  }
-  if (!header) throw std::runtime_error(fmt::format("{}: no header line", source));
+  });
   for (auto& [name, s] : series) s.value = offset_from_first(s.value);
   return series;
 }
