@@ -238,10 +238,13 @@ std::size_t RigidLeadingEdge::recover_penetration(const std::vector<double>& /*x
                                                   const std::vector<double>& /*y0*/,
                                                   std::vector<double>& x, std::vector<double>& y,
                                                   double clearance) const {
+  // The outline's bounding box rejects almost every particle before the O(nodes) inside test.
+  const auto [x_lo, x_hi] = std::minmax_element(wall_.x.begin(), wall_.x.end());
+  const auto [y_lo, y_hi] = std::minmax_element(wall_.y.begin(), wall_.y.end());
   std::size_t moved = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     const Vec2 p{x[i], y[i]};
-    if (!inside(p)) continue;
+    if (p.x < *x_lo || p.x > *x_hi || p.y < *y_lo || p.y > *y_hi || !inside(p)) continue;
     const Vec2 q = push_out(p, clearance);
     x[i] = q.x, y[i] = q.y;
     ++moved;
