@@ -41,7 +41,7 @@ const std::vector<TableSchema>& schema() {
       {"fluid",
        false,
        {"density", "viscosity", "gravity", "spacing", "alpha", "omega", "gamma", "contact_distance",
-        "scaling_velocity", "wall_condition"}},
+        "mass_correction", "scaling_velocity", "wall_condition"}},
       {"solver", false, {"picard_tolerance", "picard_max_iterations", "linear_solver"}},
       {"time", false, {"dt", "end", "max_retries"}},
       {"domain", false, {"box"}},
@@ -220,6 +220,7 @@ struct Range {
 constexpr Range kPositive{0.0, kInf, true, false};
 constexpr Range kNonNegative{0.0, kInf, false, false};
 constexpr Range kUnitOpen{0.0, 1.0, true, true};
+constexpr Range kUnitClosed{0.0, 1.0, false, false};
 
 std::string in_unit(std::string_view unit) {
   return unit.empty() ? "" : fmt::format(" in {}", unit);
@@ -504,6 +505,7 @@ class Reader {
            fmt::format("must be {} (below alpha = {}), not {}", below_alpha.describe(), f.alpha,
                        f.contact_distance),
            "Set contact_distance below alpha, e.g. contact_distance = 0.4 with alpha = 1.2");
+    f.mass_correction = number(s, "mass_correction", f.mass_correction, kUnitClosed, "", "0.2");
     const std::optional<double> u = number_or_auto(s, "scaling_velocity", kPositive, "m/s", "10.0");
     def.scaling_velocity_auto = !u.has_value();
     f.scaling_velocity = u.value_or(0.0);
@@ -1243,6 +1245,7 @@ std::string to_toml(const CaseDef& def) {
   line("omega", num(f.omega));
   line("gamma", num(f.gamma), "multiple of h");
   line("contact_distance", num(f.contact_distance), "multiple of h");
+  line("mass_correction", num(f.mass_correction), "fraction of the volume error restored per step");
   line("scaling_velocity", def.scaling_velocity_auto ? "\"auto\"" : num(f.scaling_velocity), "m/s");
   line("wall_condition",
        f.wall_condition == fluid::WallCondition::no_slip ? "\"no_slip\"" : "\"free_slip\"");

@@ -16,6 +16,8 @@ std::string check(const FluidDef& d) {
   if (!(d.gamma > 0.0 && d.gamma < 1.0)) return fmt::format("gamma must be in (0, 1), not {}", d.gamma);
   if (!(d.contact_distance > 0.0 && d.contact_distance < d.alpha))
     return fmt::format("contact_distance must be in (0, alpha), not {}", d.contact_distance);
+  if (!(d.mass_correction >= 0.0 && d.mass_correction <= 1.0))
+    return fmt::format("mass_correction must be in [0, 1], not {}", d.mass_correction);
   if (!positive(d.scaling_velocity))
     return fmt::format("scaling_velocity must be > 0 m/s, not {}", d.scaling_velocity);
   if (!(d.picard_tolerance > 0.0 && d.picard_tolerance < 1.0))

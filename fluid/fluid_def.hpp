@@ -24,6 +24,11 @@ struct FluidDef {
   double gamma = 0.5;            ///< remove one of two fluid particles closer than gamma h
   double contact_distance = 0.4; ///< a new triangle bridges a gap only under this times h (> u0 dt / h)
   double scaling_velocity = 0.0; ///< U of the PSPG tau = h_e/(2U), m/s (> 0)
+  /// Mass correction: the fraction of each fragment's area error (its area against the sum of
+  /// its particles' reference volumes, Particles::volume) that the continuity equation sets out
+  /// to restore per step, 0 to 1. Remeshing creates and destroys area at free surfaces and
+  /// contacts, and the reference volumes keep the count. 0 turns it off.
+  double mass_correction = 0.2;
   WallCondition wall_condition = WallCondition::no_slip;
   double picard_tolerance = 1.0e-6;  ///< relative velocity increment that ends Picard
   int picard_max_iterations = 10;    ///< Picard iterations before the step is declared failed

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "common/error.hpp"
@@ -56,6 +57,147 @@ std::vector<Vec2> wall_tangents(const WallNodes& w) {
   return t;
 }
 
+/// The share of triangle t (vertices a, b, c) that each of its particle nodes owns: its area
+/// over their number, m^2. Wall nodes own none.
+double particle_share(const Mesh& mesh, const std::array<int, 3>& t, Vec2 a, Vec2 b, Vec2 c) {
+  const int k = 3 - mesh.is_wall(t[0]) - mesh.is_wall(t[1]) - mesh.is_wall(t[2]);
+  return signed_area(a.x, a.y, b.x, b.y, c.x, c.y) / k;
+}
+
+/// Each particle's share of the fluid domain, m^2: the sum of its particle_share()s, so the
+/// shares add up to the domain's area.
+std::vector<double> owned_volumes(const Mesh& mesh, const std::vector<double>& px,
+                                  const std::vector<double>& py, const std::vector<double>& wx,
+                                  const std::vector<double>& wy) {
+  const std::size_t np = px.size();
+  auto X = [&](int n) { return mesh.is_wall(n) ? Vec2{wx[n - np], wy[n - np]} : Vec2{px[n], py[n]}; };
+  std::vector<double> v(np, 0.0);
+  for (const auto& t : mesh.triangles) {
+    const double share = particle_share(mesh, t, X(t[0]), X(t[1]), X(t[2]));
+    for (int n : t)
+      if (!mesh.is_wall(n)) v[n] += share;
+  }
+  return v;
+}
+
+/// Gives reference volumes to the particles that have none yet (Particles::volume < 0): their
+/// share of `mesh`, or h^2 for a particle outside every element.
+void set_missing_volumes(Particles& P, const Mesh& mesh, const WallNodes& w, double h) {
+  P.volume.resize(P.size(), -1.0);
+  P.dilatation.resize(P.size(), 0.0);
+  if (std::none_of(P.volume.begin(), P.volume.end(), [](double v) { return v < 0.0; })) return;
+  const std::vector<double> owned = owned_volumes(mesh, P.x, P.y, w.x, w.y);
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.volume[i] < 0.0) P.volume[i] = i < mesh.in_element.size() && mesh.in_element[i] ? owned[i] : h * h;
+}
+
+/// A fragment of fewer particles than this is spray: it holds its own area and no more.
+constexpr int kSprayParticles = 30;
+
+/// PFEM carries mass on the mesh, and a lone particle has none; nor can a few particles hold
+/// more area than their triangles give them. So a particle that the fluid domain no longer holds
+/// (it flies off alone, as spray; told apart by its kInElement flag, still the last step's)
+/// leaves its reference volume to the nearest body (a fragment of at least kSprayParticles
+/// particles), and a spray fragment passes the difference between its reference volume and its
+/// area to the nearest body. A body takes what it is given in proportion to its particles'
+/// reference volumes. The total is unchanged.
+void settle_spray_volumes(Particles& P, const Mesh& mesh, const std::vector<double>& owned) {
+  const std::size_t np = P.size();
+  const int nf = mesh.fragment_count;
+  std::vector<int> count(nf, 0);
+  for (std::size_t i = 0; i < np; ++i)
+    if (mesh.fragment[i] >= 0) ++count[mesh.fragment[i]];
+  const int largest = count.empty() ? 0 : *std::max_element(count.begin(), count.end());
+  const int body_size = std::min(kSprayParticles, largest);
+  std::vector<std::size_t> body;
+  for (std::size_t i = 0; i < np; ++i)
+    if (mesh.fragment[i] >= 0 && count[mesh.fragment[i]] >= body_size) body.push_back(i);
+  if (body.empty()) return;
+  auto nearest_body = [&](std::size_t i) {  // the fragment of the body particle nearest to i
+    std::size_t best = body[0];
+    double d2 = std::numeric_limits<double>::infinity();
+    for (std::size_t j : body) {
+      const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
+      if (dx * dx + dy * dy < d2) d2 = dx * dx + dy * dy, best = j;
+    }
+    return mesh.fragment[best];
+  };
+  std::vector<double> area(nf, 0.0), reference(nf, 0.0), gain(nf, 0.0);
+  std::vector<std::size_t> first(nf, np);
+  for (std::size_t i = 0; i < np; ++i) {
+    const int f = mesh.fragment[i];
+    if (f >= 0) {
+      area[f] += owned[i], reference[f] += P.volume[i];
+      if (first[f] == np) first[f] = i;
+    } else if ((P.flags[i] & kInElement) && P.volume[i] > 0.0) {
+      gain[nearest_body(i)] += P.volume[i];
+      P.volume[i] = 0.0;
+    }
+  }
+  std::vector<double> scale(nf, 1.0);
+  for (int f = 0; f < nf; ++f) {
+    if (count[f] >= body_size || area[f] <= 0.0) continue;
+    gain[nearest_body(first[f])] += reference[f] - area[f];
+    if (reference[f] > 0.0) {
+      scale[f] = area[f] / reference[f];
+    } else {  // made only of returning spray: its particles take their shares of it
+      for (std::size_t i = 0; i < np; ++i)
+        if (mesh.fragment[i] == f) P.volume[i] = owned[i];
+    }
+  }
+  for (int f = 0; f < nf; ++f)
+    if (count[f] >= body_size && reference[f] > 0.0) scale[f] = std::max(0.0, 1.0 + gain[f] / reference[f]);
+  for (std::size_t i = 0; i < np; ++i)
+    if (mesh.fragment[i] >= 0) P.volume[i] *= scale[mesh.fragment[i]];
+}
+
+/// The most a fragment's area is corrected by in one step, as a fraction of that area.
+constexpr double kMaxVolumeCorrection = 3e-3;
+/// The fraction by which a fragment's correction moves towards its target in one step.
+constexpr double kCorrectionSmoothing = 0.2;
+
+/// The area change that the continuity equation imposes on each element over the step, m^2
+/// (FluidDef::mass_correction). Each fragment's area error, its area minus the reference volumes
+/// of its particles, sets a target: a uniform dilatation that restores the fraction beta of it.
+/// A particle's share of the mesh is not a measure of its mass (an edge flip moves area between
+/// particles), but a fragment's area is; and spray takes no volume away (settle_spray_volumes).
+/// The dilatation applied moves towards the target by kCorrectionSmoothing per step, its state
+/// carried by the particles (Particles::dilatation) through merges and splits of fragments: the
+/// pressure that drives a dilatation answers its change from one step to the next, about
+/// rho (R/dt)^2 times the change for a body of size R, and remeshing makes the area error jitter
+/// from step to step, so an unsmoothed correction would be pressure noise.
+std::vector<double> volume_corrections(Particles& P, const Mesh& mesh, const WallNodes& w,
+                                       double beta) {
+  std::vector<double> change(mesh.triangles.size(), 0.0);
+  if (beta <= 0.0 || mesh.fragment_count == 0) return change;
+  const std::size_t np = P.size();
+  const std::vector<double> owned = owned_volumes(mesh, P.x, P.y, w.x, w.y);
+  settle_spray_volumes(P, mesh, owned);
+  const int nf = mesh.fragment_count;
+  std::vector<double> area(nf, 0.0), reference(nf, 0.0), applied(nf, 0.0);
+  for (std::size_t i = 0; i < np; ++i) {
+    const int f = mesh.fragment[i];
+    if (f < 0) continue;
+    area[f] += owned[i], reference[f] += P.volume[i], applied[f] += owned[i] * P.dilatation[i];
+  }
+  std::vector<double> rate(nf, 0.0);  // relative area change of the fragment in this step
+  for (int f = 0; f < nf; ++f) {
+    if (area[f] <= 0.0) continue;
+    const double target = std::clamp(-beta * (area[f] - reference[f]) / area[f], -kMaxVolumeCorrection, kMaxVolumeCorrection);
+    const double last = applied[f] / area[f];
+    rate[f] = last + kCorrectionSmoothing * (target - last);
+  }
+  for (std::size_t i = 0; i < np; ++i) P.dilatation[i] = mesh.fragment[i] >= 0 ? rate[mesh.fragment[i]] : 0.0;
+  auto X = [&](int n) { return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]}; };
+  for (std::size_t e = 0; e < mesh.triangles.size(); ++e) {
+    const auto& t = mesh.triangles[e];
+    const double share = particle_share(mesh, t, X(t[0]), X(t[1]), X(t[2]));
+    for (int n : t)
+      if (!mesh.is_wall(n) && mesh.fragment[n] >= 0) change[e] += rate[mesh.fragment[n]] * share;
+  }
+  return change;
+}
+
 /// Marks for removal each particle of a fluid-wall triangle that is closer than `clearance` to a
 /// wall segment next to that triangle's wall nodes, or behind it. Returns how many.
 int remove_at_wall(const Particles& P, const Mesh& mesh, const WallNodes& w, double clearance,
@@ -101,6 +243,23 @@ std::pair<int, int> improve_particles(Particles& P, const Mesh& mesh, const Wall
   const double min_distance = def.gamma * def.spacing;
   at_wall = remove_at_wall(P, mesh, w, kWallClearance * def.spacing, keep);
   int removed = at_wall;
+  // Reference volumes move with the fluid they stand for: a particle removed at the wall leaves
+  // its volume to the particles it shared triangles with.
+  if (at_wall > 0) {
+    std::vector<double> weight(np, 0.0);
+    std::vector<int> receivers(np, 0);
+    for (const auto& t : mesh.triangles)
+      for (int victim : t)
+        if (!mesh.is_wall(victim) && !keep[victim])
+          for (int n : t) receivers[victim] += !mesh.is_wall(n) && keep[n];
+    for (const auto& t : mesh.triangles)
+      for (int victim : t) {
+        if (mesh.is_wall(victim) || keep[victim] || receivers[victim] == 0) continue;
+        for (int n : t)
+          if (!mesh.is_wall(n) && keep[n]) weight[n] += P.volume[victim] / receivers[victim];
+      }
+    for (std::size_t i = 0; i < np; ++i) P.volume[i] += weight[i];
+  }
   for (const auto& t : mesh.triangles)
     for (int e = 0; e < 3; ++e) {
       const int a = t[e], b = t[(e + 1) % 3];
@@ -115,6 +274,7 @@ std::pair<int, int> improve_particles(Particles& P, const Mesh& mesh, const Wall
         P.vx[kept] = 0.5 * (P.vx[a] + P.vx[b]), P.vy[kept] = 0.5 * (P.vy[a] + P.vy[b]);
       }
       keep[victim] = 0;
+      P.volume[a + b - victim] += P.volume[victim];
       ++removed;
     }
 
@@ -122,11 +282,38 @@ std::pair<int, int> improve_particles(Particles& P, const Mesh& mesh, const Wall
   // give its position but not its velocity: the boundary layer is far thinner than h, so the
   // wall's velocity would only brake the fluid that slides along it.
   Particles added;
-  auto add_mean = [&](const int* nodes, int count) {
+  auto position = [&](int n) { return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]}; };
+  const std::vector<double> owned = owned_volumes(mesh, P.x, P.y, w.x, w.y);
+  // The new particle takes from each particle of its triangle t what that particle's share of
+  // t loses when t is split at the new node (at t's centroid, or on its edge `split`), scaled by
+  // the particle's reference volume over its share.
+  auto take_volume = [&](const std::array<int, 3>& t, Vec2 at, int split) {
+    auto particle = [&](int n) { return mesh.is_wall(n) ? 0 : 1; };
+    const double before = particle_share(mesh, t, position(t[0]), position(t[1]), position(t[2]));
+    std::array<double, 3> after{};
+    for (int e = 0; e < 3; ++e) {
+      if (e == split) continue;
+      const int n0 = t[e], n1 = t[(e + 1) % 3];
+      const Vec2 p0 = position(n0), p1 = position(n1);
+      const double sub = signed_area(p0.x, p0.y, p1.x, p1.y, at.x, at.y) / (particle(n0) + particle(n1) + 1);
+      after[e] += sub, after[(e + 1) % 3] += sub;
+    }
+    double taken = 0.0;
+    for (int q = 0; q < 3; ++q) {
+      const int n = t[q];
+      if (mesh.is_wall(n) || owned[n] <= 0.0) continue;
+      const double give = std::clamp((before - after[q]) * P.volume[n] / owned[n], 0.0, P.volume[n]);
+      P.volume[n] -= give;
+      taken += give;
+    }
+    return taken;
+  };
+  auto add_mean = [&](const std::array<int, 3>& t, int split) {
+    const int count = split < 0 ? 3 : 2;
     double x = 0, y = 0, vx = 0, vy = 0, p = 0;
     int particles = 0;
     for (int k = 0; k < count; ++k) {
-      const int n = nodes[k];
+      const int n = t[split < 0 ? k : (split + k) % 3];
       if (mesh.is_wall(n)) {
         x += w.x[n - np], y += w.y[n - np];
         continue;
@@ -138,20 +325,44 @@ std::pair<int, int> improve_particles(Particles& P, const Mesh& mesh, const Wall
     // An edge between two wall nodes that is not a wall segment (it cuts across a narrow part
     // of a solid, as near a leading edge's tail) has no fluid to take from: never fill it.
     if (particles == 0) return;
-    added.push_back(x / count, y / count, vx / particles, vy / particles, p / particles);
+    for (int n : t)  // its volume comes from every particle of t: none may be leaving
+      if (!mesh.is_wall(n) && !keep[n]) return;
+    const Vec2 at{x / count, y / count};
+    added.push_back(at.x, at.y, vx / particles, vy / particles, p / particles, take_volume(t, at, split));
+    for (int n : t)
+      if (!mesh.is_wall(n)) added.dilatation.back() = P.dilatation[n];
   };
-  auto position = [&](int n) { return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]}; };
   const double h = def.spacing;
   const double max_area = (1.0 + def.omega) * 0.5 * h * h, max_edge = (1.0 + def.omega) * h;
+  // The triangle on each free edge, and that edge's place in it.
+  std::vector<std::pair<int, int>> edge_owner(mesh.free_edges.size(), {-1, -1});
+  {
+    std::vector<std::vector<int>> edges_at(mesh.node_count());
+    for (std::size_t k = 0; k < mesh.free_edges.size(); ++k) edges_at[mesh.free_edges[k][0]].push_back(static_cast<int>(k));
+    for (std::size_t e = 0; e < mesh.triangles.size(); ++e) {
+      const auto& t = mesh.triangles[e];
+      for (int q = 0; q < 3; ++q)
+        for (int k : edges_at[t[q]]) {
+          const int other = mesh.free_edges[k][1];
+          if (other == t[(q + 1) % 3] || other == t[(q + 2) % 3])
+            edge_owner[k] = {static_cast<int>(e), other == t[(q + 1) % 3] ? q : (q + 2) % 3};
+        }
+    }
+  }
   for (const auto& t : mesh.triangles) {
     const Vec2 a = position(t[0]), b = position(t[1]), c = position(t[2]);
-    if (signed_area(a.x, a.y, b.x, b.y, c.x, c.y) > max_area) add_mean(t.data(), 3);
+    if (signed_area(a.x, a.y, b.x, b.y, c.x, c.y) > max_area) add_mean(t, -1);
   }
-  for (const auto& e : mesh.free_edges)
-    if (norm(position(e[1]) - position(e[0])) > max_edge) add_mean(e.data(), 2);
+  for (std::size_t k = 0; k < mesh.free_edges.size(); ++k) {
+    const auto& e = mesh.free_edges[k];
+    if (norm(position(e[1]) - position(e[0])) > max_edge && edge_owner[k].first >= 0)
+      add_mean(mesh.triangles[edge_owner[k].first], edge_owner[k].second);
+  }
   if (removed > 0) P.compact(keep);
-  for (std::size_t i = 0; i < added.size(); ++i)
-    P.push_back(added.x[i], added.y[i], added.vx[i], added.vy[i], added.p[i]);
+  for (std::size_t i = 0; i < added.size(); ++i) {
+    P.push_back(added.x[i], added.y[i], added.vx[i], added.vy[i], added.p[i], added.volume[i]);
+    P.dilatation.back() = added.dilatation[i];
+  }
   return {static_cast<int>(added.size()), removed};
 }
 
@@ -207,6 +418,7 @@ void FluidSolver::initialize(const WallNodes& walls) {
   const Mesh& mesh = state_.mesh;
   for (std::size_t i = 0; i < P.size(); ++i)
     P.flags[i] = (mesh.free_surface[i] ? kFreeSurface : 0) | (mesh.in_element[i] ? kInElement : 0);
+  set_missing_volumes(P, mesh, walls, def_.spacing);
   state_.loads.fx.assign(walls.size(), 0.0), state_.loads.fy.assign(walls.size(), 0.0);
   state_.loads.p.assign(walls.size(), 0.0), state_.loads.wet.assign(walls.size(), 0);
 }
@@ -226,6 +438,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
 
   // Remesh at t^n, with particle quality control (DESIGN.md steps 2 and 6).
   auto clock = Clock::now();
+  set_missing_volumes(P, next.mesh, old_walls, def_.spacing);
   const Domain previous = domain_of(next.mesh, P.x, P.y, old_walls.x, old_walls.y);
   stats.removed += remove_outside(P, def_.domain);
   if (next.steps % kReorderInterval == 0) P.permute(hilbert_order(P.x, P.y));
@@ -236,6 +449,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   if (added > 0 || removed > 0)
     mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, &previous);
   stats.seconds_remesh = seconds_since(clock);
+  const std::vector<double> volume_change = volume_corrections(P, mesh, old_walls, def_.mass_correction);
 
   // Unknowns: wall nodes take the wall velocity, free-surface particles p = 0.
   clock = Clock::now();
@@ -413,6 +627,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
         es.b[i0] = d.tx * b0 + d.ty * b1;
         es.b[i1] = -d.ty * b0 + d.tx * b1;
       }
+      for (int a = 0; a < 3; ++a) es.b[3 * a + 2] += volume_change[e] / (3.0 * dt);  // (q, div u) = (q, s)
       const auto g = local_dofs(t);
       std::array<double, 9> imposed{};
       for (int a = 0; a < 3; ++a)

@@ -20,14 +20,23 @@ struct Particles {
   std::vector<double> x, y;    ///< positions, m
   std::vector<double> vx, vy;  ///< velocities, m/s
   std::vector<double> p;       ///< pressure, Pa
+  /// Reference volume: the particle's share of the fluid's mass, over rho, m^2 (per metre of
+  /// depth). The mesh's share of each particle relaxes towards it (FluidDef::mass_correction).
+  /// Negative until the first mesh that holds the particle sets it.
+  std::vector<double> volume;
+  /// The relative area change per step that the mass correction last applied to the particle's
+  /// fragment (its smoothed state, FluidDef::mass_correction), 1 per step.
+  std::vector<double> dilatation;
   std::vector<std::uint8_t> flags;  ///< ParticleFlag bits
   std::vector<std::uint64_t> id;    ///< persistent identity: never reused, kept through reordering
   std::uint64_t next_id = 0;        ///< the id the next appended particle gets
 
   std::size_t size() const { return x.size(); }
   /// Appends one particle at (px, py), m, with velocity (pvx, pvy), m/s, and pressure pp, Pa.
-  void push_back(double px, double py, double pvx, double pvy, double pp = 0.0) {
+  /// A negative reference volume `pv`, m^2, is set by the first mesh that holds the particle.
+  void push_back(double px, double py, double pvx, double pvy, double pp = 0.0, double pv = -1.0) {
     x.push_back(px), y.push_back(py), vx.push_back(pvx), vy.push_back(pvy), p.push_back(pp);
+    volume.push_back(pv), dilatation.push_back(0.0);
     flags.push_back(0);
     id.push_back(next_id++);
   }

@@ -1,0 +1,143 @@
+// The fluid's mass bookkeeping: particles carry reference volumes through remeshing, and the mass
+// correction (FluidDef::mass_correction) restores a fragment's area to the sum of them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "common/error.hpp"
+#include "fluid/fluid_solver.hpp"
+
+using namespace gannet::fluid;
+
+namespace {
+
+constexpr double kRho = 1000.0;  // kg/m^3
+
+Particles block(int nx, int ny, double h, double x0, double y0, double vx = 0.0, double vy = 0.0) {
+  Particles P;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) P.push_back(x0 + i * h, y0 + j * h, vx, vy);
+  return P;
+}
+
+FluidDef water(double h, double U) {
+  FluidDef d;
+  d.density = kRho;
+  d.viscosity = 1e-3;
+  d.spacing = h;
+  d.scaling_velocity = U;
+  d.domain = {{-1.0, -1.0}, {1.0, 1.0}};
+  return d;
+}
+
+/// A plate y = 0 from x0 to x1 with nodes h apart, m.
+WallNodes plate(double x0, double x1, double h) {
+  WallNodes w;
+  const int n = static_cast<int>(std::lround((x1 - x0) / h));
+  for (int k = 0; k <= n; ++k) w.x.push_back(x0 + k * h), w.y.push_back(0.0);
+  w.vx.assign(w.x.size(), 0.0), w.vy.assign(w.x.size(), 0.0), w.owner.assign(w.x.size(), 0);
+  for (int k = 0; k < n; ++k) w.segments.push_back({k, k + 1});
+  return w;
+}
+
+double total(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
+double max_speed(const Particles& P) {
+  double u = 0.0;
+  for (std::size_t i = 0; i < P.size(); ++i) u = std::max(u, std::hypot(P.vx[i], P.vy[i]));
+  return u;
+}
+
+}  // namespace
+
+// Reference volumes and the correction's state follow their particles through compaction and
+// reordering, like every other per-particle array.
+TEST(FluidMass, ParticleArraysCarryVolumes) {
+  Particles P;
+  for (int i = 0; i < 4; ++i) P.push_back(i, 0.0, 0.0, 0.0, 0.0, 10.0 + i);
+  EXPECT_EQ(P.volume, (std::vector<double>{10.0, 11.0, 12.0, 13.0}));
+  P.dilatation = {0.1, 0.2, 0.3, 0.4};
+  P.compact({1, 0, 1, 1});
+  EXPECT_EQ(P.volume, (std::vector<double>{10.0, 12.0, 13.0}));
+  P.permute({2, 0, 1});
+  EXPECT_EQ(P.volume, (std::vector<double>{13.0, 10.0, 12.0}));
+  EXPECT_EQ(P.dilatation, (std::vector<double>{0.4, 0.1, 0.3}));
+  Particles Q;
+  Q.push_back(0.0, 0.0, 0.0, 0.0);
+  EXPECT_LT(Q.volume[0], 0.0);  // unset: the first mesh that holds it gives it its share
+}
+
+// The first mesh gives every particle its share of the domain: they add up to its area exactly.
+TEST(FluidMass, FirstMeshSharesTheAreaOut) {
+  const double h = 0.001;
+  FluidSolver fluid(water(h, 1.0), block(12, 9, h, 0.0, 0.0));
+  fluid.initialize(WallNodes{});
+  EXPECT_NEAR(total(fluid.particles().volume), 11 * 8 * h * h, 1e-9 * h * h);
+  EXPECT_NEAR(fluid.area(), 11 * 8 * h * h, 1e-9 * h * h);
+}
+
+// A block at rest whose particles stand for 1% more fluid than its mesh holds grows to that
+// area, within 0.05% of it, in 400 steps, and comes back to rest (speeds under 1e-3 m/s). On
+// the way no particle moves faster than the largest correction allows: a dilatation of 1e-3
+// of the area per step, which moves a corner of the block at 1e-3 / 2 times its distance from
+// the centre per step. Without the correction the same block keeps its area to round-off.
+TEST(FluidMass, CorrectionRestoresTheReferenceArea) {
+  const double h = 0.001, U = 1.0, dt = h / (3 * U);
+  for (const double beta : {0.0, 0.1}) {
+    FluidDef def = water(h, U);
+    def.mass_correction = beta;
+    FluidSolver fluid(def, block(15, 15, h, 0.0, 0.0));
+    fluid.initialize(WallNodes{});
+    const double a0 = fluid.area();
+    FluidSolver::State s = fluid.save_state();
+    for (double& v : s.particles.volume) v *= 1.01;
+    fluid.restore_state(s);
+    const double reference = total(fluid.particles().volume);
+    double fastest = 0.0;
+    for (int k = 0; k < 400; ++k) {
+      fluid.step(dt, WallNodes{});
+      fastest = std::max(fastest, max_speed(fluid.particles()));
+    }
+    SCOPED_TRACE(beta);
+    EXPECT_NEAR(total(fluid.particles().volume), reference, 1e-12 * reference);
+    if (beta == 0.0) {
+      EXPECT_NEAR(fluid.area(), a0, 1e-9 * a0);
+      EXPECT_EQ(fastest, 0.0);
+    } else {
+      EXPECT_NEAR(fluid.area(), reference, 5e-4 * a0);
+      EXPECT_LT(max_speed(fluid.particles()), 1e-3);
+      EXPECT_LT(fastest, 0.5e-3 * std::hypot(7 * h, 7 * h) / dt);
+    }
+  }
+}
+
+// A block that hits a plate at 10 m/s and spreads over it, with particles added and removed and
+// spray flying off: the reference volumes add up to the initial area at every step (to
+// round-off), and the fluid domain's area stays within 1% of it (REFERENCE.md).
+TEST(FluidMass, ImpactKeepsTheAreaWithinOnePercent) {
+  const double h = 0.001, u0 = 10.0, dt = h / (3 * u0);
+  FluidSolver fluid(water(h, u0), block(11, 31, h, -0.005, h, 0.0, -u0));
+  const WallNodes walls = plate(-0.04, 0.04, h);
+  fluid.initialize(walls);
+  const double a0 = fluid.area();
+  ASSERT_NEAR(a0, 10 * 30 * h * h, 1e-9 * a0);
+  int changed = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 150; ++k) {
+    StepStats st;
+    for (double d = dt;; d *= 0.5) {  // a failed step leaves the state unchanged: retry at dt/2
+      try {
+        st = fluid.step(d, walls);
+        break;
+      } catch (const gannet::NumericalError&) {
+        ASSERT_GT(d, dt / 16) << "step " << k << " fails at dt/16";
+      }
+    }
+    changed += st.added + st.removed;
+    EXPECT_NEAR(total(fluid.particles().volume), a0, 1e-12 * a0) << "step " << k;
+    worst = std::max(worst, std::abs(fluid.area() / a0 - 1.0));
+  }
+  EXPECT_GT(changed, 0);  // remeshing did add or remove particles
+  EXPECT_LT(worst, 0.01);
+}
