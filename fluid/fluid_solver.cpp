@@ -10,6 +10,7 @@
 #include "common/error.hpp"
 #include "fluid/linear_solver.hpp"
 #include "fluid/pspg.hpp"
+#include "fluid/system.hpp"
 
 namespace gannet::fluid {
 
@@ -22,39 +23,6 @@ double seconds_since(Clock::time_point t0) {
 
 /// Steps between two Hilbert reorderings of the particle arrays.
 constexpr long kReorderInterval = 10;
-
-/// Iterative refinement with a previous factorization: the relative residual it must reach, and
-/// the most refinement steps before a fresh factorization is made.
-constexpr double kRefinementTolerance = 1e-12;
-constexpr int kRefinementSteps = 4;
-
-/// The unknowns of one node. Velocity dofs live in the node's frame: (x, y), or (t, n) on a
-/// free-slip wall. A dof index of -1 means the value is imposed.
-struct NodeDofs {
-  std::array<int, 2> u{-1, -1};
-  std::array<double, 2> u_imposed{0.0, 0.0};  ///< m/s, in the node's frame
-  bool rotated = false;
-  double tx = 1.0, ty = 0.0;  ///< frame: dof 0 along (tx, ty), dof 1 along (-ty, tx)
-  int p = -1;                 ///< -1: p = 0 imposed
-};
-
-/// The unit tangent of the wall at each wall node: the mean of its segments' directions.
-std::vector<Vec2> wall_tangents(const WallNodes& w) {
-  std::vector<Vec2> t(w.size(), Vec2{0.0, 0.0});
-  for (const auto& s : w.segments) {
-    Vec2 d{w.x[s[1]] - w.x[s[0]], w.y[s[1]] - w.y[s[0]]};
-    const double len = norm(d);
-    if (len <= 0.0) continue;
-    d = (1.0 / len) * d;
-    t[s[0]] = t[s[0]] + d;
-    t[s[1]] = t[s[1]] + d;
-  }
-  for (auto& v : t) {
-    const double len = norm(v);
-    v = len > 0.0 ? (1.0 / len) * v : Vec2{1.0, 0.0};
-  }
-  return t;
-}
 
 /// Marks for removal each particle of a fluid-wall triangle that is closer than `clearance` to a
 /// wall segment next to that triangle's wall nodes, or behind it. Returns how many.
@@ -215,6 +183,182 @@ FluidSolver::~FluidSolver() = default;
 FluidSolver::FluidSolver(FluidSolver&&) noexcept = default;
 FluidSolver& FluidSolver::operator=(FluidSolver&&) noexcept = default;
 
+namespace {
+
+/// The velocity and pressure iterates of one step's Picard iterations, per node (particles,
+/// then wall nodes), with the last two velocity updates for Aitken's relaxation.
+struct PicardState {
+  std::vector<double> ux, uy;                  ///< velocity iterate u^{n+1}, m/s
+  std::vector<double> pr;                      ///< pressure iterate, Pa
+  std::vector<double> rx, ry, rx_old, ry_old;  ///< this and the last velocity update, m/s
+  double omega = 1.0;                          ///< Aitken's relaxation factor
+  double last_relax = 0.0;                     ///< the relaxation of the last update
+  double increment = 1.0;                      ///< relative velocity increment of the last update
+  bool converged = false;
+};
+
+/// Remesh at t^n, with particle quality control (DESIGN.md steps 2 and 6): removes particles
+/// that left the domain, reorders them now and then, meshes, improves, and meshes again if the
+/// particles changed.
+Mesh remesh(FluidSolver::State& next, const WallNodes& walls, const FluidDef& def, StepStats& stats) {
+  const WallNodes& old_walls = next.walls;  // t^n
+  Particles& P = next.particles;
+  const Domain previous = domain_of(next.mesh, P.x, P.y, old_walls.x, old_walls.y);
+  stats.removed += remove_outside(P, def.domain);
+  if (next.steps % kReorderInterval == 0) P.permute(hilbert_order(P.x, P.y));
+  const MeshParams mesh_params{def.spacing, def.alpha, def.contact_distance};
+  Mesh mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, &previous);
+  const auto [added, removed] = improve_particles(P, mesh, old_walls, def, stats.wall_corrections);
+  stats.added += added, stats.removed += removed;
+  if (added > 0 || removed > 0)
+    mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, &previous);
+  return mesh;
+}
+
+/// The operators are evaluated on the midpoint configuration x^n + (dt/2) u^{n+1}. The area of a
+/// linear triangle is quadratic in its vertices, so the midpoint rule is exact for it: a
+/// discretely divergence-free velocity then moves every element from x^n to x^{n+1} at constant
+/// area. On the end configuration x^{n+1}, as in plain implicit Euler, straining flow would gain
+/// area at each step by (dt |grad u|)^2.
+void set_midpoint_configuration(NodalFields& f, const Particles& P, const PicardState& it,
+                                const WallNodes& old_walls, const WallNodes& walls, double dt) {
+  const std::size_t np = P.size(), nw = walls.size();
+  for (std::size_t i = 0; i < np; ++i) f.x[i] = P.x[i] + 0.5 * dt * it.ux[i], f.y[i] = P.y[i] + 0.5 * dt * it.uy[i];
+  for (std::size_t j = 0; j < nw; ++j)
+    f.x[np + j] = 0.5 * (old_walls.x[j] + walls.x[j]), f.y[np + j] = 0.5 * (old_walls.y[j] + walls.y[j]);
+}
+
+/// An iterate that inverts an element (an impact can overshoot) is pulled back towards the
+/// previous one, halving the last update, at most 4 times; the assembly reports what remains.
+void pull_back_inverted(NodalFields& f, const Mesh& mesh, const Particles& P, PicardState& it,
+                        const WallNodes& old_walls, const WallNodes& walls, double dt) {
+  auto configuration_valid = [&] {
+    set_midpoint_configuration(f, P, it, old_walls, walls, dt);
+    for (const auto& t : mesh.triangles)
+      if (signed_area(f.x[t[0]], f.y[t[0]], f.x[t[1]], f.y[t[1]], f.x[t[2]], f.y[t[2]]) <= 0.0) return false;
+    return true;
+  };
+  for (int back = 0; back < 4 && !configuration_valid(); ++back) {
+    it.last_relax *= 0.5;
+    for (std::size_t n = 0; n < it.ux.size(); ++n)
+      it.ux[n] -= it.last_relax * it.rx_old[n], it.uy[n] -= it.last_relax * it.ry_old[n];
+  }
+}
+
+/// Solves the assembled system into sol (on entry, the initial guess) and checks that the
+/// solution is finite, naming where it is not.
+void solve_system(LinearSolver& solver, const PspgSystem& system, const DofMap& dofs,
+                  const NodalFields& f, Eigen::VectorXd& sol, StepStats& stats) {
+  const SolveStats s = solver.solve(system.matrix(), system.schur(), system.rhs(), sol);
+  stats.factorizations += s.factorizations;
+  stats.linear_iterations += s.iterations;
+  stats.linear_fallbacks += s.fallbacks;
+  if (sol.allFinite()) return;
+  for (std::size_t n = 0; n < dofs.nodes.size(); ++n)
+    for (int dof : {dofs.nodes[n].u[0], dofs.nodes[n].u[1], dofs.nodes[n].p})
+      if (dof >= 0 && !std::isfinite(sol[dof]))
+        throw NumericalError(fmt::format("a non-finite value in the solution near {}", where(f.x[n], f.y[n])));
+  throw NumericalError(fmt::format("{} gave a non-finite solution", solver.name()));
+}
+
+/// Picard with Aitken's dynamic relaxation: the geometry makes the fixed point converge only
+/// linearly (a factor 0.3 per iteration at an impact); Aitken's factor omega extrapolates it.
+/// Updates the iterate from the solution of iteration k; throws NumericalError when the last
+/// iteration did not converge.
+void update_picard(PicardState& it, const Mesh& mesh, const DofMap& dofs, const Eigen::VectorXd& sol,
+                   const FluidDef& def, const Particles& P, double velocity_floor, int k, StepStats& stats) {
+  const std::size_t nn = dofs.nodes.size(), np = P.size();
+  double change2 = 0.0, size2 = 0.0, worst = -1.0;
+  std::size_t worst_node = 0;
+  for (std::size_t n = 0; n < nn; ++n) {
+    if (!mesh.in_element[n]) continue;
+    const Vec2 v = dofs.velocity(n, sol);
+    it.rx[n] = v.x - it.ux[n], it.ry[n] = v.y - it.uy[n];
+    const double change = std::hypot(it.rx[n], it.ry[n]);
+    change2 += change * change;
+    size2 += v.x * v.x + v.y * v.y;
+    if (change > worst) worst = change, worst_node = n;
+    it.pr[n] = dofs.pressure(n, sol);
+  }
+  if (k > 0) {
+    double num = 0.0, den = 0.0;
+    for (std::size_t n = 0; n < nn; ++n) {
+      const double dx = it.rx[n] - it.rx_old[n], dy = it.ry[n] - it.ry_old[n];
+      num += it.rx_old[n] * dx + it.ry_old[n] * dy;
+      den += dx * dx + dy * dy;
+    }
+    it.omega = den > 0.0 ? std::clamp(-it.omega * num / den, 0.1, 1.0) : 1.0;
+  }
+  std::swap(it.rx, it.rx_old), std::swap(it.ry, it.ry_old);
+  it.increment = std::sqrt(change2) / std::max(std::sqrt(size2), velocity_floor);
+  stats.picard_iterations = k + 1;
+  stats.picard_increment = it.increment;
+  it.converged = it.increment < def.picard_tolerance;
+  const double relax = it.converged ? 1.0 : it.omega;  // a converged step keeps the solve's own u
+  for (std::size_t n = 0; n < nn; ++n) it.ux[n] += relax * it.rx_old[n], it.uy[n] += relax * it.ry_old[n];
+  it.last_relax = relax;
+  if (!it.converged && k + 1 == def.picard_max_iterations)
+    throw NumericalError(fmt::format(
+        "Picard iterations did not converge in {} (relative velocity increment {:.3g} > {:.3g}; "
+        "largest change {:.3g} m/s near {})",
+        def.picard_max_iterations, it.increment, def.picard_tolerance, worst,
+        where(P.x[std::min(worst_node, np - 1)], P.y[std::min(worst_node, np - 1)])));
+}
+
+/// Loads: the reaction at each wall node is the residual of its momentum rows (DESIGN step 4),
+/// on the configuration of the fields; `iteration` is for the message of an inverted element.
+void compute_loads(const Mesh& mesh, const NodalFields& f, const ElementParams& q,
+                   const PicardState& it, int iteration, WallLoads& loads) {
+  const std::size_t np = mesh.particle_count, nw = loads.fx.size();
+  loads.fx.assign(nw, 0.0), loads.fy.assign(nw, 0.0), loads.p.assign(nw, 0.0), loads.wet.assign(nw, 0);
+  for (const auto& t : mesh.triangles) {
+    if (!mesh.is_wall(t[0]) && !mesh.is_wall(t[1]) && !mesh.is_wall(t[2])) continue;
+    const ElementSystem es = element_system(t, f, q, iteration);
+    std::array<double, 9> state;
+    for (int a = 0; a < 3; ++a)
+      state[3 * a] = it.ux[t[a]], state[3 * a + 1] = it.uy[t[a]], state[3 * a + 2] = it.pr[t[a]];
+    const auto r = momentum_residual(es, state);
+    for (int a = 0; a < 3; ++a)
+      if (mesh.is_wall(t[a])) {
+        const std::size_t j = t[a] - np;
+        loads.fx[j] -= r[2 * a], loads.fy[j] -= r[2 * a + 1];
+      }
+  }
+  for (std::size_t j = 0; j < nw; ++j)
+    if (mesh.in_element[np + j]) loads.wet[j] = 1, loads.p[j] = it.pr[np + j];
+}
+
+/// Move (DESIGN step 6): x^{n+1} = x^n + dt v^{n+1}; free particles fly under gravity. Sets the
+/// particle flags from the mesh.
+void move_particles(FluidSolver::State& next, const Mesh& mesh, const PicardState& it, double dt,
+                    Vec2 gravity) {
+  Particles& P = next.particles;
+  next.x_before = P.x, next.y_before = P.y;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (mesh.in_element[i]) {
+      P.vx[i] = it.ux[i], P.vy[i] = it.uy[i], P.p[i] = it.pr[i];
+    } else {
+      P.vx[i] += dt * gravity.x, P.vy[i] += dt * gravity.y, P.p[i] = 0.0;
+    }
+    const double x_before = P.x[i], y_before = P.y[i];
+    P.x[i] += dt * P.vx[i], P.y[i] += dt * P.vy[i];
+    if (!std::isfinite(P.x[i]) || !std::isfinite(P.y[i]) || !std::isfinite(P.vx[i]) || !std::isfinite(P.vy[i]))
+      throw NumericalError(fmt::format("particle {} has a non-finite {} after the move, from {}",
+                                       P.id[i], std::isfinite(P.vx[i]) && std::isfinite(P.vy[i]) ? "position" : "velocity",
+                                       where(x_before, y_before)));
+    std::uint8_t flag = 0;
+    if (mesh.free_surface[i]) flag |= kFreeSurface;
+    if (mesh.in_element[i]) flag |= kInElement;
+    P.flags[i] = flag;
+  }
+  for (const auto& t : mesh.triangles)
+    if (mesh.is_wall(t[0]) || mesh.is_wall(t[1]) || mesh.is_wall(t[2]))
+      for (int n : t)
+        if (!mesh.is_wall(n)) P.flags[n] |= kContact;
+}
+
+}  // namespace
+
 StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   if (!state_.has_walls) initialize(walls);
   StepStats stats;
@@ -224,333 +368,57 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   const WallNodes& old_walls = next.walls;  // t^n
   Particles& P = next.particles;
 
-  // Remesh at t^n, with particle quality control (DESIGN.md steps 2 and 6).
   auto clock = Clock::now();
-  const Domain previous = domain_of(next.mesh, P.x, P.y, old_walls.x, old_walls.y);
-  stats.removed += remove_outside(P, def_.domain);
-  if (next.steps % kReorderInterval == 0) P.permute(hilbert_order(P.x, P.y));
-  const MeshParams mesh_params{def_.spacing, def_.alpha, def_.contact_distance};
-  Mesh mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, &previous);
-  const auto [added, removed] = improve_particles(P, mesh, old_walls, def_, stats.wall_corrections);
-  stats.added += added, stats.removed += removed;
-  if (added > 0 || removed > 0)
-    mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, &previous);
+  Mesh mesh = remesh(next, walls, def_, stats);
   stats.seconds_remesh = seconds_since(clock);
 
-  // Unknowns: wall nodes take the wall velocity, free-surface particles p = 0.
+  // The unknowns and the system's pattern, once per remesh.
   clock = Clock::now();
   const std::size_t np = P.size(), nw = walls.size(), nn = np + nw;
-  std::vector<NodeDofs> dofs(nn);
-  const bool slip = def_.wall_condition == WallCondition::free_slip;
-  const std::vector<Vec2> tangents = slip ? wall_tangents(walls) : std::vector<Vec2>{};
-  int ndof = 0;
-  for (std::size_t n = 0; n < nn; ++n) {
-    if (!mesh.in_element[n]) continue;
-    NodeDofs& d = dofs[n];
-    if (n < np) {
-      d.u = {ndof, ndof + 1};
-      ndof += 2;
-      if (!mesh.free_surface[n]) d.p = ndof++;
-      continue;
-    }
-    const std::size_t j = n - np;
-    if (slip) {
-      d.rotated = true, d.tx = tangents[j].x, d.ty = tangents[j].y;
-      d.u = {ndof++, -1};
-      d.u_imposed = {0.0, -d.ty * walls.vx[j] + d.tx * walls.vy[j]};
-    } else {
-      d.u_imposed = {walls.vx[j], walls.vy[j]};
-    }
-    d.p = ndof++;
-  }
-  // A connected part of the domain with no p = 0 node has its pressure pinned at one node.
-  {
-    std::vector<int> parent(nn);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-      while (parent[a] != a) a = parent[a] = parent[parent[a]];
-      return a;
-    };
-    for (const auto& t : mesh.triangles) parent[find(t[1])] = find(t[0]), parent[find(t[2])] = find(t[0]);
-    std::vector<char> anchored(nn, 0);
-    for (std::size_t n = 0; n < nn; ++n)
-      if (mesh.in_element[n] && dofs[n].p < 0) anchored[find(static_cast<int>(n))] = 1;
-    std::vector<int> renumber(ndof, 0);
-    int pinned = 0;
-    for (std::size_t n = 0; n < nn; ++n) {
-      const int root = find(static_cast<int>(n));
-      if (!mesh.in_element[n] || anchored[root]) continue;
-      anchored[root] = 1;
-      renumber[dofs[n].p] = -1;
-      dofs[n].p = -1;
-      ++pinned;
-    }
-    if (pinned > 0) {  // close the gaps in the numbering
-      int next_dof = 0;
-      for (int k = 0; k < ndof; ++k) renumber[k] = renumber[k] < 0 ? -1 : next_dof++;
-      for (auto& d : dofs) {
-        for (int& u : d.u)
-          if (u >= 0) u = renumber[u];
-        if (d.p >= 0) d.p = renumber[d.p];
-      }
-      ndof = next_dof;
-    }
-  }
-  stats.dofs = static_cast<std::size_t>(ndof);
-
-  // The sparsity pattern, and where each element entry goes in it.
-  const std::size_t ne = mesh.triangles.size();
-  auto local_dofs = [&](const std::array<int, 3>& t) {
-    std::array<int, 9> g;
-    for (int k = 0; k < 3; ++k) {
-      const NodeDofs& d = dofs[t[k]];
-      g[3 * k] = d.u[0], g[3 * k + 1] = d.u[1], g[3 * k + 2] = d.p;
-    }
-    return g;
-  };
-  SparseMatrix A(ndof, ndof);
-  {
-    std::vector<Eigen::Triplet<double, int>> entries;
-    entries.reserve(81 * ne);
-    for (const auto& t : mesh.triangles) {
-      const auto g = local_dofs(t);
-      for (int r : g)
-        if (r >= 0)
-          for (int c : g)
-            if (c >= 0) entries.emplace_back(r, c, 0.0);
-    }
-    A.setFromTriplets(entries.begin(), entries.end());
-    A.makeCompressed();
-  }
-  std::vector<int> slot(81 * ne, -1);
-  for (std::size_t e = 0; e < ne; ++e) {
-    const auto g = local_dofs(mesh.triangles[e]);
-    for (int c = 0; c < 9; ++c) {
-      if (g[c] < 0) continue;
-      const int* begin = A.innerIndexPtr() + A.outerIndexPtr()[g[c]];
-      const int* end = A.innerIndexPtr() + A.outerIndexPtr()[g[c] + 1];
-      for (int r = 0; r < 9; ++r)
-        if (g[r] >= 0)
-          slot[81 * e + 9 * r + c] = static_cast<int>(std::lower_bound(begin, end, g[r]) - A.innerIndexPtr());
-    }
-  }
+  const DofMap dofs = number_dofs(mesh, np, walls, def_.wall_condition);
+  stats.dofs = static_cast<std::size_t>(dofs.count);
+  const bool schur = solver_->needs_schur();
+  PspgSystem system(mesh, dofs, schur);
+  solver_->new_pattern(dofs.is_pressure);
   stats.seconds_assemble += seconds_since(clock);
 
-  // Nodal state: velocities of the iterate and of t^n.
-  std::vector<double> ux(nn), uy(nn), un(nn), vn(nn), pr(nn, 0.0);
-  for (std::size_t i = 0; i < np; ++i) ux[i] = un[i] = P.vx[i], uy[i] = vn[i] = P.vy[i];
+  // Nodal state: velocities of the iterate and of t^n; the first guess is the state at t^n.
+  PicardState it;
+  it.ux.resize(nn), it.uy.resize(nn), it.pr.assign(nn, 0.0);
+  it.rx.assign(nn, 0.0), it.ry.assign(nn, 0.0), it.rx_old.assign(nn, 0.0), it.ry_old.assign(nn, 0.0);
+  NodalFields fields{std::vector<double>(nn), std::vector<double>(nn), std::vector<double>(nn),
+                     std::vector<double>(nn)};
+  std::vector<double> p_start(nn);  // Pa
+  for (std::size_t i = 0; i < np; ++i)
+    it.ux[i] = fields.un[i] = P.vx[i], it.uy[i] = fields.vn[i] = P.vy[i], p_start[i] = P.p[i];
   for (std::size_t j = 0; j < nw; ++j) {
-    ux[np + j] = walls.vx[j], uy[np + j] = walls.vy[j];
-    un[np + j] = old_walls.vx[j], vn[np + j] = old_walls.vy[j];
+    it.ux[np + j] = walls.vx[j], it.uy[np + j] = walls.vy[j];
+    fields.un[np + j] = old_walls.vx[j], fields.vn[np + j] = old_walls.vy[j];
+    p_start[np + j] = next.loads.p[j];
   }
-  // The operators are evaluated on the midpoint configuration x^n + (dt/2) u^{n+1}. The area of
-  // a linear triangle is quadratic in its vertices, so the midpoint rule is exact for it: a
-  // discretely divergence-free velocity then moves every element from x^n to x^{n+1} at constant
-  // area. On the end configuration x^{n+1}, as in plain implicit Euler, straining flow would
-  // gain area at each step by (dt |grad u|)^2.
-  std::vector<double> nx(nn), ny(nn);
-  auto set_configuration = [&] {
-    for (std::size_t i = 0; i < np; ++i) nx[i] = P.x[i] + 0.5 * dt * ux[i], ny[i] = P.y[i] + 0.5 * dt * uy[i];
-    for (std::size_t j = 0; j < nw; ++j)
-      nx[np + j] = 0.5 * (old_walls.x[j] + walls.x[j]), ny[np + j] = 0.5 * (old_walls.y[j] + walls.y[j]);
-  };
+  Eigen::VectorXd sol = dofs.to_vector(it.ux, it.uy, p_start);
+
   const ElementParams element_params{def_.density, def_.viscosity, def_.gravity.x,
                                      def_.gravity.y, def_.scaling_velocity, dt};
-  auto element = [&](const std::array<int, 3>& t, int iteration) {
-    const std::array<double, 3> ex{nx[t[0]], nx[t[1]], nx[t[2]]}, ey{ny[t[0]], ny[t[1]], ny[t[2]]};
-    if (signed_area(ex[0], ey[0], ex[1], ey[1], ex[2], ey[2]) <= 0.0)
-      throw NumericalError(fmt::format("an element inverted near {} at Picard iteration {}",
-                                       where((ex[0] + ex[1] + ex[2]) / 3, (ey[0] + ey[1] + ey[2]) / 3),
-                                       iteration + 1));
-    return pspg_element(ex, ey, {un[t[0]], un[t[1]], un[t[2]]}, {vn[t[0]], vn[t[1]], vn[t[2]]},
-                        element_params);
-  };
-
-  Eigen::VectorXd rhs(ndof), sol(ndof);
-  std::vector<double> rx(nn, 0.0), ry(nn, 0.0), rx_old(nn, 0.0), ry_old(nn, 0.0);
-  double omega = 1.0;
-  bool converged = false;
-  double increment = 1.0;
   const double velocity_floor = 1e-6 * def_.scaling_velocity * std::sqrt(static_cast<double>(nn));
-  // True when no element of the midpoint configuration is inverted.
-  auto configuration_valid = [&] {
-    set_configuration();
-    for (const auto& t : mesh.triangles)
-      if (signed_area(nx[t[0]], ny[t[0]], nx[t[1]], ny[t[1]], nx[t[2]], ny[t[2]]) <= 0.0) return false;
-    return true;
-  };
-  double last_relax = 0.0;
-  for (int k = 0; k < def_.picard_max_iterations && !converged; ++k) {
+  for (int k = 0; k < def_.picard_max_iterations && !it.converged; ++k) {
     clock = Clock::now();
-    // An iterate that inverts an element (an impact can overshoot) is pulled back towards the
-    // previous one, halving the last update, before the step is declared failed.
-    for (int back = 0; k > 0 && back < 4 && !configuration_valid(); ++back) {
-      last_relax *= 0.5;
-      for (std::size_t n = 0; n < nn; ++n) ux[n] -= last_relax * rx_old[n], uy[n] -= last_relax * ry_old[n];
-    }
-    set_configuration();
-    std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), 0.0);
-    rhs.setZero();
-    for (std::size_t e = 0; e < ne; ++e) {
-      const auto& t = mesh.triangles[e];
-      ElementSystem es = element(t, k);
-      // Rotate the velocity dofs of free-slip wall nodes into their (t, n) frame.
-      for (int a = 0; a < 3; ++a) {
-        const NodeDofs& d = dofs[t[a]];
-        if (!d.rotated) continue;
-        const int i0 = 3 * a, i1 = i0 + 1;
-        for (int c = 0; c < 9; ++c) {  // rows: T^T A
-          const double r0 = es.a[9 * i0 + c], r1 = es.a[9 * i1 + c];
-          es.a[9 * i0 + c] = d.tx * r0 + d.ty * r1;
-          es.a[9 * i1 + c] = -d.ty * r0 + d.tx * r1;
-        }
-        for (int r = 0; r < 9; ++r) {  // columns: A T
-          const double c0 = es.a[9 * r + i0], c1 = es.a[9 * r + i1];
-          es.a[9 * r + i0] = d.tx * c0 + d.ty * c1;
-          es.a[9 * r + i1] = -d.ty * c0 + d.tx * c1;
-        }
-        const double b0 = es.b[i0], b1 = es.b[i1];
-        es.b[i0] = d.tx * b0 + d.ty * b1;
-        es.b[i1] = -d.ty * b0 + d.tx * b1;
-      }
-      const auto g = local_dofs(t);
-      std::array<double, 9> imposed{};
-      for (int a = 0; a < 3; ++a)
-        imposed[3 * a] = dofs[t[a]].u_imposed[0], imposed[3 * a + 1] = dofs[t[a]].u_imposed[1];
-      for (int r = 0; r < 9; ++r) {
-        if (g[r] < 0) continue;
-        double b = es.b[r];
-        for (int c = 0; c < 9; ++c) {
-          if (g[c] >= 0) A.valuePtr()[slot[81 * e + 9 * r + c]] += es.a[9 * r + c];
-          else b -= es.a[9 * r + c] * imposed[c];
-        }
-        rhs[g[r]] += b;
-      }
-    }
+    if (k > 0) pull_back_inverted(fields, mesh, P, it, old_walls, walls, dt);
+    set_midpoint_configuration(fields, P, it, old_walls, walls, dt);
+    system.assemble(mesh, dofs, fields, element_params, k, schur && k == 0);
     stats.seconds_assemble += seconds_since(clock);
 
     clock = Clock::now();
-    // Later Picard iterations change the matrix only through the geometry, by dt/2 times the
-    // change of velocity: the last factorization, with iterative refinement against the new
-    // matrix, solves them; a fresh factorization is made when refinement stalls.
-    if (k == 0 && !solver_->analyze(A))
-      throw NumericalError(fmt::format("the {} analysis of the system failed", solver_->name()));
-    bool solved = false;
-    if (k > 0) {
-      const double target = kRefinementTolerance * rhs.norm();
-      Eigen::VectorXd x = sol, dx(ndof);
-      for (int r = 0; r < kRefinementSteps && !solved; ++r) {
-        const Eigen::VectorXd residual = rhs - A * x;
-        if (!residual.allFinite()) break;
-        if (residual.norm() <= target) solved = true;
-        else if (solver_->solve(residual, dx)) x += dx;
-        else break;
-      }
-      if (solved) sol = x;
-    }
-    if (!solved) {
-      if (!solver_->factorize(A))
-        throw NumericalError(fmt::format("{} could not factorize the system ({} unknowns): singular",
-                                         solver_->name(), ndof));
-      ++stats.factorizations;
-      if (!solver_->solve(rhs, sol)) throw NumericalError(fmt::format("{} failed to solve the system", solver_->name()));
-    }
-    if (!sol.allFinite()) {
-      for (std::size_t n = 0; n < nn; ++n)
-        for (int dof : {dofs[n].u[0], dofs[n].u[1], dofs[n].p})
-          if (dof >= 0 && !std::isfinite(sol[dof]))
-            throw NumericalError(fmt::format("a non-finite value in the solution near {}",
-                                             where(nx[n], ny[n])));
-      throw NumericalError(fmt::format("{} gave a non-finite solution", solver_->name()));
-    }
+    solve_system(*solver_, system, dofs, fields, sol, stats);
     stats.seconds_solve += seconds_since(clock);
 
-    // Picard with Aitken's dynamic relaxation: the geometry makes the fixed point converge only
-    // linearly (a factor 0.3 per iteration at an impact); Aitken's factor omega extrapolates it.
-    double change2 = 0.0, size2 = 0.0, worst = -1.0;
-    std::size_t worst_node = 0;
-    for (std::size_t n = 0; n < nn; ++n) {
-      const NodeDofs& d = dofs[n];
-      if (!mesh.in_element[n]) continue;
-      const double s = d.u[0] >= 0 ? sol[d.u[0]] : d.u_imposed[0];
-      const double c = d.u[1] >= 0 ? sol[d.u[1]] : d.u_imposed[1];
-      const double vx = d.rotated ? d.tx * s - d.ty * c : s;
-      const double vy = d.rotated ? d.ty * s + d.tx * c : c;
-      rx[n] = vx - ux[n], ry[n] = vy - uy[n];
-      const double change = std::hypot(rx[n], ry[n]);
-      change2 += change * change;
-      size2 += vx * vx + vy * vy;
-      if (change > worst) worst = change, worst_node = n;
-      pr[n] = d.p >= 0 ? sol[d.p] : 0.0;
-    }
-    if (k > 0) {
-      double num = 0.0, den = 0.0;
-      for (std::size_t n = 0; n < nn; ++n) {
-        const double dx = rx[n] - rx_old[n], dy = ry[n] - ry_old[n];
-        num += rx_old[n] * dx + ry_old[n] * dy;
-        den += dx * dx + dy * dy;
-      }
-      omega = den > 0.0 ? std::clamp(-omega * num / den, 0.1, 1.0) : 1.0;
-    }
-    std::swap(rx, rx_old), std::swap(ry, ry_old);
-    increment = std::sqrt(change2) / std::max(std::sqrt(size2), velocity_floor);
-    stats.picard_iterations = k + 1;
-    stats.picard_increment = increment;
-    converged = increment < def_.picard_tolerance;
-    const double relax = converged ? 1.0 : omega;  // a converged step keeps the solve's own u
-    for (std::size_t n = 0; n < nn; ++n) ux[n] += relax * rx_old[n], uy[n] += relax * ry_old[n];
-    last_relax = relax;
-    if (!converged && k + 1 == def_.picard_max_iterations)
-      throw NumericalError(fmt::format(
-          "Picard iterations did not converge in {} (relative velocity increment {:.3g} > {:.3g}; "
-          "largest change {:.3g} m/s near {})",
-          def_.picard_max_iterations, increment, def_.picard_tolerance, worst,
-          where(P.x[std::min(worst_node, np - 1)], P.y[std::min(worst_node, np - 1)])));
+    update_picard(it, mesh, dofs, sol, def_, P, velocity_floor, k, stats);
   }
 
-  // Loads: the reaction at each wall node is the residual of its momentum rows (DESIGN step 4).
   clock = Clock::now();
-  set_configuration();
-  WallLoads& loads = next.loads;
-  loads.fx.assign(nw, 0.0), loads.fy.assign(nw, 0.0), loads.p.assign(nw, 0.0), loads.wet.assign(nw, 0);
-  for (const auto& t : mesh.triangles) {
-    if (!mesh.is_wall(t[0]) && !mesh.is_wall(t[1]) && !mesh.is_wall(t[2])) continue;
-    const ElementSystem es = element(t, def_.picard_max_iterations);
-    std::array<double, 9> state;
-    for (int a = 0; a < 3; ++a) state[3 * a] = ux[t[a]], state[3 * a + 1] = uy[t[a]], state[3 * a + 2] = pr[t[a]];
-    const auto r = momentum_residual(es, state);
-    for (int a = 0; a < 3; ++a)
-      if (mesh.is_wall(t[a])) {
-        const std::size_t j = t[a] - np;
-        loads.fx[j] -= r[2 * a], loads.fy[j] -= r[2 * a + 1];
-      }
-  }
-  for (std::size_t j = 0; j < nw; ++j)
-    if (mesh.in_element[np + j]) loads.wet[j] = 1, loads.p[j] = pr[np + j];
-
-  // Move (DESIGN step 6): x^{n+1} = x^n + dt v^{n+1}; free particles fly under gravity.
-  next.x_before = P.x, next.y_before = P.y;
-  for (std::size_t i = 0; i < np; ++i) {
-    if (mesh.in_element[i]) {
-      P.vx[i] = ux[i], P.vy[i] = uy[i], P.p[i] = pr[i];
-    } else {
-      P.vx[i] += dt * def_.gravity.x, P.vy[i] += dt * def_.gravity.y, P.p[i] = 0.0;
-    }
-    const double x_before = P.x[i], y_before = P.y[i];
-    P.x[i] += dt * P.vx[i], P.y[i] += dt * P.vy[i];
-    if (!std::isfinite(P.x[i]) || !std::isfinite(P.y[i]) || !std::isfinite(P.vx[i]) || !std::isfinite(P.vy[i]))
-      throw NumericalError(fmt::format("particle {} has a non-finite {} after the move, from {}",
-                                       P.id[i], std::isfinite(P.vx[i]) && std::isfinite(P.vy[i]) ? "position" : "velocity",
-                                       where(x_before, y_before)));
-    std::uint8_t f = 0;
-    if (mesh.free_surface[i]) f |= kFreeSurface;
-    if (mesh.in_element[i]) f |= kInElement;
-    P.flags[i] = f;
-  }
-  for (const auto& t : mesh.triangles)
-    if (mesh.is_wall(t[0]) || mesh.is_wall(t[1]) || mesh.is_wall(t[2]))
-      for (int n : t)
-        if (!mesh.is_wall(n)) P.flags[n] |= kContact;
+  set_midpoint_configuration(fields, P, it, old_walls, walls, dt);
+  compute_loads(mesh, fields, element_params, it, def_.picard_max_iterations, next.loads);
+  move_particles(next, mesh, it, dt, def_.gravity);
   next.mesh = std::move(mesh);
   next.walls = walls;
   ++next.steps;

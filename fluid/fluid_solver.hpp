@@ -26,6 +26,8 @@ struct StepStats {
   int removed = 0;                ///< particles removed: too close or out of the domain box
   int wall_corrections = 0;       ///< particles removed at the wall (kWallClearance), of `removed`
   int factorizations = 0;         ///< numerical factorizations (the others reuse one, refined)
+  int linear_iterations = 0;      ///< Krylov iterations of the linear solves (0 when direct)
+  int linear_fallbacks = 0;       ///< linear solves that FGMRES handed to UMFPACK
   std::size_t dofs = 0;           ///< unknowns of the monolithic system
   double seconds_remesh = 0.0;    ///< wall time of remeshing and particle quality, s
   double seconds_assemble = 0.0;  ///< wall time of assembly, s

@@ -1,0 +1,249 @@
+#include "fluid/system.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "common/error.hpp"
+
+namespace gannet::fluid {
+
+namespace {
+
+/// The unit tangent of the wall at each wall node: the mean of its segments' directions.
+std::vector<Vec2> wall_tangents(const WallNodes& w) {
+  std::vector<Vec2> t(w.size(), Vec2{0.0, 0.0});
+  for (const auto& s : w.segments) {
+    Vec2 d{w.x[s[1]] - w.x[s[0]], w.y[s[1]] - w.y[s[0]]};
+    const double len = norm(d);
+    if (len <= 0.0) continue;
+    d = (1.0 / len) * d;
+    t[s[0]] = t[s[0]] + d;
+    t[s[1]] = t[s[1]] + d;
+  }
+  for (auto& v : t) {
+    const double len = norm(v);
+    v = len > 0.0 ? (1.0 / len) * v : Vec2{1.0, 0.0};
+  }
+  return t;
+}
+
+/// Pins the pressure at one node of each connected part of the domain that has no p = 0 node,
+/// and closes the gaps in the numbering. Returns how many were pinned.
+int pin_pressures(const Mesh& mesh, std::vector<NodeDofs>& dofs, int& ndof) {
+  const std::size_t nn = dofs.size();
+  std::vector<int> parent(nn);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (const auto& t : mesh.triangles) parent[find(t[1])] = find(t[0]), parent[find(t[2])] = find(t[0]);
+  std::vector<char> anchored(nn, 0);
+  for (std::size_t n = 0; n < nn; ++n)
+    if (mesh.in_element[n] && dofs[n].p < 0) anchored[find(static_cast<int>(n))] = 1;
+  std::vector<int> renumber(ndof, 0);
+  int pinned = 0;
+  for (std::size_t n = 0; n < nn; ++n) {
+    const int root = find(static_cast<int>(n));
+    if (!mesh.in_element[n] || anchored[root]) continue;
+    anchored[root] = 1;
+    renumber[dofs[n].p] = -1;
+    dofs[n].p = -1;
+    ++pinned;
+  }
+  if (pinned > 0) {  // close the gaps in the numbering
+    int next_dof = 0;
+    for (int k = 0; k < ndof; ++k) renumber[k] = renumber[k] < 0 ? -1 : next_dof++;
+    for (auto& d : dofs) {
+      for (int& u : d.u)
+        if (u >= 0) u = renumber[u];
+      if (d.p >= 0) d.p = renumber[d.p];
+    }
+    ndof = next_dof;
+  }
+  return pinned;
+}
+
+/// Rotates the velocity dofs of free-slip wall nodes of element t into their (t, n) frame.
+void rotate_to_wall_frame(const std::array<int, 3>& t, const DofMap& dofs, ElementSystem& es) {
+  for (int a = 0; a < 3; ++a) {
+    const NodeDofs& d = dofs.nodes[t[a]];
+    if (!d.rotated) continue;
+    const int i0 = 3 * a, i1 = i0 + 1;
+    for (int c = 0; c < 9; ++c) {  // rows: T^T A
+      const double r0 = es.a[9 * i0 + c], r1 = es.a[9 * i1 + c];
+      es.a[9 * i0 + c] = d.tx * r0 + d.ty * r1;
+      es.a[9 * i1 + c] = -d.ty * r0 + d.tx * r1;
+    }
+    for (int r = 0; r < 9; ++r) {  // columns: A T
+      const double c0 = es.a[9 * r + i0], c1 = es.a[9 * r + i1];
+      es.a[9 * r + i0] = d.tx * c0 + d.ty * c1;
+      es.a[9 * r + i1] = -d.ty * c0 + d.tx * c1;
+    }
+    const double b0 = es.b[i0], b1 = es.b[i1];
+    es.b[i0] = d.tx * b0 + d.ty * b1;
+    es.b[i1] = -d.ty * b0 + d.tx * b1;
+  }
+}
+
+}  // namespace
+
+std::array<int, 9> DofMap::element_dofs(const std::array<int, 3>& t) const {
+  std::array<int, 9> g;
+  for (int k = 0; k < 3; ++k) {
+    const NodeDofs& d = nodes[t[k]];
+    g[3 * k] = d.u[0], g[3 * k + 1] = d.u[1], g[3 * k + 2] = d.p;
+  }
+  return g;
+}
+
+Vec2 DofMap::velocity(std::size_t n, const Eigen::VectorXd& x) const {
+  const NodeDofs& d = nodes[n];
+  const double s = d.u[0] >= 0 ? x[d.u[0]] : d.u_imposed[0];
+  const double c = d.u[1] >= 0 ? x[d.u[1]] : d.u_imposed[1];
+  if (!d.rotated) return {s, c};
+  return {d.tx * s - d.ty * c, d.ty * s + d.tx * c};
+}
+
+double DofMap::pressure(std::size_t n, const Eigen::VectorXd& x) const {
+  return nodes[n].p >= 0 ? x[nodes[n].p] : 0.0;
+}
+
+Eigen::VectorXd DofMap::to_vector(const std::vector<double>& vx, const std::vector<double>& vy,
+                                  const std::vector<double>& p) const {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(count);
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    const NodeDofs& d = nodes[n];
+    const double s = d.rotated ? d.tx * vx[n] + d.ty * vy[n] : vx[n];
+    const double c = d.rotated ? -d.ty * vx[n] + d.tx * vy[n] : vy[n];
+    if (d.u[0] >= 0) x[d.u[0]] = s;
+    if (d.u[1] >= 0) x[d.u[1]] = c;
+    if (d.p >= 0) x[d.p] = p[n];
+  }
+  return x;
+}
+
+DofMap number_dofs(const Mesh& mesh, std::size_t particles, const WallNodes& walls,
+                   WallCondition condition) {
+  const std::size_t np = particles, nn = np + walls.size();
+  DofMap map;
+  std::vector<NodeDofs>& dofs = map.nodes;
+  dofs.resize(nn);
+  const bool slip = condition == WallCondition::free_slip;
+  const std::vector<Vec2> tangents = slip ? wall_tangents(walls) : std::vector<Vec2>{};
+  int ndof = 0;
+  for (std::size_t n = 0; n < nn; ++n) {
+    if (!mesh.in_element[n]) continue;
+    NodeDofs& d = dofs[n];
+    if (n < np) {
+      d.u = {ndof, ndof + 1};
+      ndof += 2;
+      if (!mesh.free_surface[n]) d.p = ndof++;
+      continue;
+    }
+    const std::size_t j = n - np;
+    if (slip) {
+      d.rotated = true, d.tx = tangents[j].x, d.ty = tangents[j].y;
+      d.u = {ndof++, -1};
+      d.u_imposed = {0.0, -d.ty * walls.vx[j] + d.tx * walls.vy[j]};
+    } else {
+      d.u_imposed = {walls.vx[j], walls.vy[j]};
+    }
+    d.p = ndof++;
+  }
+  map.pinned = pin_pressures(mesh, dofs, ndof);
+  map.count = ndof;
+  map.is_pressure.assign(ndof, 0);
+  for (const NodeDofs& d : dofs)
+    if (d.p >= 0) map.is_pressure[d.p] = 1;
+  return map;
+}
+
+ElementSystem element_system(const std::array<int, 3>& t, const NodalFields& f,
+                             const ElementParams& q, int iteration) {
+  const std::array<double, 3> ex{f.x[t[0]], f.x[t[1]], f.x[t[2]]}, ey{f.y[t[0]], f.y[t[1]], f.y[t[2]]};
+  if (signed_area(ex[0], ey[0], ex[1], ey[1], ex[2], ey[2]) <= 0.0)
+    throw NumericalError(fmt::format("an element inverted near ({:.6g}, {:.6g}) m at Picard iteration {}",
+                                     (ex[0] + ex[1] + ex[2]) / 3, (ey[0] + ey[1] + ey[2]) / 3,
+                                     iteration + 1));
+  return pspg_element(ex, ey, {f.un[t[0]], f.un[t[1]], f.un[t[2]]}, {f.vn[t[0]], f.vn[t[1]], f.vn[t[2]]}, q);
+}
+
+PspgSystem::PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur)
+    : a_(dofs.count, dofs.count), b_(dofs.count) {
+  const std::size_t ne = mesh.triangles.size();
+  {
+    std::vector<Eigen::Triplet<double, int>> entries;
+    entries.reserve(81 * ne);
+    for (const auto& t : mesh.triangles) {
+      const auto g = dofs.element_dofs(t);
+      for (int r : g)
+        if (r >= 0)
+          for (int c : g)
+            if (c >= 0) entries.emplace_back(r, c, 0.0);
+    }
+    a_.setFromTriplets(entries.begin(), entries.end());
+    a_.makeCompressed();
+  }
+  slot_.assign(81 * ne, -1);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto g = dofs.element_dofs(mesh.triangles[e]);
+    for (int c = 0; c < 9; ++c) {
+      if (g[c] < 0) continue;
+      const int* begin = a_.innerIndexPtr() + a_.outerIndexPtr()[g[c]];
+      const int* end = a_.innerIndexPtr() + a_.outerIndexPtr()[g[c] + 1];
+      for (int r = 0; r < 9; ++r)
+        if (g[r] >= 0)
+          slot_[81 * e + 9 * r + c] = static_cast<int>(std::lower_bound(begin, end, g[r]) - a_.innerIndexPtr());
+    }
+  }
+  if (!with_schur) return;
+
+  // The Schur pattern is A's pressure-pressure block, the pressures renumbered in order.
+  std::vector<int> pressure_index(dofs.count, -1);
+  int npressure = 0;
+  for (int k = 0; k < dofs.count; ++k)
+    if (dofs.is_pressure[k]) pressure_index[k] = npressure++;
+  std::vector<int> source;
+  s_ = extract_block(a_, pressure_index, pressure_index, &source);
+  s_slot_.assign(a_.nonZeros(), -1);
+  for (std::size_t k = 0; k < source.size(); ++k) s_slot_[source[k]] = static_cast<int>(k);
+}
+
+void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalFields& f,
+                          const ElementParams& q, int iteration, bool schur) {
+  schur = schur && s_.rows() > 0;
+  std::fill(a_.valuePtr(), a_.valuePtr() + a_.nonZeros(), 0.0);
+  if (schur) std::fill(s_.valuePtr(), s_.valuePtr() + s_.nonZeros(), 0.0);
+  b_.setZero();
+  for (std::size_t e = 0; e < mesh.triangles.size(); ++e) {
+    const auto& t = mesh.triangles[e];
+    ElementSystem es = element_system(t, f, q, iteration);
+    rotate_to_wall_frame(t, dofs, es);
+    const auto g = dofs.element_dofs(t);
+    std::array<double, 9> imposed{};
+    for (int a = 0; a < 3; ++a)
+      imposed[3 * a] = dofs.nodes[t[a]].u_imposed[0], imposed[3 * a + 1] = dofs.nodes[t[a]].u_imposed[1];
+    // The element's pressure block is (tau/rho) L_e; the Schur approximation takes max(dt, tau)/rho.
+    const double schur_factor = std::max(q.dt, es.tau) / es.tau;
+    for (int r = 0; r < 9; ++r) {
+      if (g[r] < 0) continue;
+      double b = es.b[r];
+      for (int c = 0; c < 9; ++c) {
+        if (g[c] >= 0) {
+          const int k = slot_[81 * e + 9 * r + c];
+          a_.valuePtr()[k] += es.a[9 * r + c];
+          if (schur && s_slot_[k] >= 0)
+            s_.valuePtr()[s_slot_[k]] += schur_factor * es.a[9 * r + c];
+        } else {
+          b -= es.a[9 * r + c] * imposed[c];
+        }
+      }
+      b_[g[r]] += b;
+    }
+  }
+}
+
+}  // namespace gannet::fluid
