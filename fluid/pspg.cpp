@@ -26,31 +26,35 @@ ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<doub
   e.tau = tau;
 
   auto at = [&e](int row, int col) -> double& { return e.a[9 * row + col]; };
+  // Loop invariants, named so that the compiler need not recompute them (stores into e.a might
+  // alias q); each is the same operation as written in place, so the values are unchanged.
+  const double mass_dt = mass / q.dt, mu_area = mu * A, third = A / 3.0;
+  const double tau_dt = tau / q.dt, tau_rho_area = tau / q.density * A;
   for (int i = 0; i < 3; ++i) {
     const int ui = 3 * i, vi = ui + 1, pi = ui + 2;
-    at(ui, ui) += mass / q.dt;
-    at(vi, vi) += mass / q.dt;
+    at(ui, ui) += mass_dt;
+    at(vi, vi) += mass_dt;
     e.b[ui] += mass * (un[i] / q.dt + q.gx);
     e.b[vi] += mass * (vn[i] / q.dt + q.gy);
     double sum_u = 0.0;  // (tau/dt)(grad N_i, u^n) + tau (grad N_i, g), continuity right side
     for (int j = 0; j < 3; ++j) {
       const int uj = 3 * j, vj = uj + 1, pj = uj + 2;
       // 2 mu (eps(w), eps(u))
-      at(ui, uj) += mu * A * (2.0 * b[i] * b[j] + c[i] * c[j]);
-      at(ui, vj) += mu * A * (c[i] * b[j]);
-      at(vi, uj) += mu * A * (b[i] * c[j]);
-      at(vi, vj) += mu * A * (b[i] * b[j] + 2.0 * c[i] * c[j]);
+      at(ui, uj) += mu_area * (2.0 * b[i] * b[j] + c[i] * c[j]);
+      at(ui, vj) += mu_area * (c[i] * b[j]);
+      at(vi, uj) += mu_area * (b[i] * c[j]);
+      at(vi, vj) += mu_area * (b[i] * b[j] + 2.0 * c[i] * c[j]);
       // -(div w, p)
-      at(ui, pj) -= A / 3.0 * b[i];
-      at(vi, pj) -= A / 3.0 * c[i];
+      at(ui, pj) -= third * b[i];
+      at(vi, pj) -= third * c[i];
       // (q, div u) + (tau/dt)(grad q, u)
-      at(pi, uj) += A / 3.0 * (b[j] + tau / q.dt * b[i]);
-      at(pi, vj) += A / 3.0 * (c[j] + tau / q.dt * c[i]);
+      at(pi, uj) += third * (b[j] + tau_dt * b[i]);
+      at(pi, vj) += third * (c[j] + tau_dt * c[i]);
       // (tau/rho)(grad q, grad p)
-      at(pi, pj) += tau / q.density * A * (b[i] * b[j] + c[i] * c[j]);
+      at(pi, pj) += tau_rho_area * (b[i] * b[j] + c[i] * c[j]);
       sum_u += b[i] * un[j] + c[i] * vn[j];
     }
-    e.b[pi] += tau / q.dt * A / 3.0 * sum_u + tau * A * (b[i] * q.gx + c[i] * q.gy);
+    e.b[pi] += tau_dt * A / 3.0 * sum_u + tau * A * (b[i] * q.gx + c[i] * q.gy);
   }
   return e;
 }

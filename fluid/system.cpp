@@ -173,31 +173,66 @@ ElementSystem element_system(const std::array<int, 3>& t, const NodalFields& f,
 
 PspgSystem::PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur)
     : a_(dofs.count, dofs.count), b_(dofs.count) {
-  const std::size_t ne = mesh.triangles.size();
+  // The pattern straight from the nodes' neighbours, without triplets (STACK.md: triplets cost
+  // 0.5-1.6 s at 100k). Dofs are numbered node by node in increasing order, so a column's rows
+  // come sorted when its node's neighbours are.
+  const std::size_t ne = mesh.triangles.size(), nn = dofs.nodes.size();
+  std::vector<int> start(nn + 1, 0), neighbours;
+  for (const auto& t : mesh.triangles)
+    for (int n : t) start[n + 1] += 3;
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  neighbours.resize(start[nn]);
   {
-    std::vector<Eigen::Triplet<double, int>> entries;
-    entries.reserve(81 * ne);
-    for (const auto& t : mesh.triangles) {
-      const auto g = dofs.element_dofs(t);
-      for (int r : g)
-        if (r >= 0)
-          for (int c : g)
-            if (c >= 0) entries.emplace_back(r, c, 0.0);
-    }
-    a_.setFromTriplets(entries.begin(), entries.end());
-    a_.makeCompressed();
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (const auto& t : mesh.triangles)
+      for (int n : t)
+        for (int m : t) neighbours[fill[n]++] = m;
   }
+  auto node_dofs = [&](int n, auto&& visit) {
+    const NodeDofs& d = dofs.nodes[n];
+    for (int k : {d.u[0], d.u[1], d.p})
+      if (k >= 0) visit(k);
+  };
+  // Each node's distinct neighbours, and where the rows of each one start in its columns.
+  std::vector<int> offset(neighbours.size(), 0);
+  std::vector<int> outer(dofs.count + 1, 0), inner;
+  inner.reserve(static_cast<std::size_t>(start[nn]) * 3);
+  for (std::size_t n = 0; n < nn; ++n) {
+    int* first = neighbours.data() + start[n];
+    int* end = neighbours.data() + start[n + 1];
+    std::sort(first, end);
+    const int last = static_cast<int>(std::unique(first, end) - neighbours.data());
+    int rows = 0;
+    for (int q = start[n]; q < last; ++q) {
+      offset[q] = rows;
+      node_dofs(neighbours[q], [&](int) { ++rows; });
+    }
+    node_dofs(static_cast<int>(n), [&](int column) {
+      for (int q = start[n]; q < last; ++q) node_dofs(neighbours[q], [&](int row) { inner.push_back(row); });
+      outer[column + 1] = static_cast<int>(inner.size());
+    });
+  }
+  a_.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), a_.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), a_.innerIndexPtr());
+
+  // Where each element entry goes: the rows of node t[a] in a column of node t[b] are
+  // contiguous, in the order u, v, p.
   slot_.assign(81 * ne, -1);
   for (std::size_t e = 0; e < ne; ++e) {
-    const auto g = dofs.element_dofs(mesh.triangles[e]);
-    for (int c = 0; c < 9; ++c) {
-      if (g[c] < 0) continue;
-      const int* begin = a_.innerIndexPtr() + a_.outerIndexPtr()[g[c]];
-      const int* end = a_.innerIndexPtr() + a_.outerIndexPtr()[g[c] + 1];
-      for (int r = 0; r < 9; ++r)
-        if (g[r] >= 0)
-          slot_[81 * e + 9 * r + c] = static_cast<int>(std::lower_bound(begin, end, g[r]) - a_.innerIndexPtr());
-    }
+    const auto& t = mesh.triangles[e];
+    const auto g = dofs.element_dofs(t);
+    for (int b = 0; b < 3; ++b)
+      for (int a = 0; a < 3; ++a) {
+        int q = start[t[b]];
+        while (neighbours[q] != t[a]) ++q;
+        for (int c = 3 * b; c < 3 * b + 3; ++c) {
+          if (g[c] < 0) continue;
+          int row = outer[g[c]] + offset[q];
+          for (int r = 3 * a; r < 3 * a + 3; ++r)
+            if (g[r] >= 0) slot_[81 * e + 9 * r + c] = row++;
+        }
+      }
   }
   if (!with_schur) return;
 
