@@ -515,8 +515,9 @@ class Reader {
   void read_solver(const Scope& s, fluid::FluidDef& f) const {
     f.picard_tolerance = number(s, "picard_tolerance", f.picard_tolerance, kUnitOpen, "", "1.0e-6");
     f.picard_max_iterations = integer(s, "picard_max_iterations", f.picard_max_iterations, 1, "10");
-    choice(s, "linear_solver", "umfpack", {"umfpack"});
-    f.linear_solver = fluid::LinearSolverKind::umfpack;
+    f.linear_solver = choice(s, "linear_solver", "umfpack", {"umfpack", "fgmres"}) == "umfpack"
+                          ? fluid::LinearSolverKind::umfpack
+                          : fluid::LinearSolverKind::fgmres;
   }
 
   void read_time(const Scope& s, TimeDef& t) const {
@@ -1249,7 +1250,7 @@ std::string to_toml(const CaseDef& def) {
   s += "\n[solver]\n";
   line("picard_tolerance", num(f.picard_tolerance));
   line("picard_max_iterations", fmt::format("{}", f.picard_max_iterations));
-  line("linear_solver", "\"umfpack\"");
+  line("linear_solver", f.linear_solver == fluid::LinearSolverKind::umfpack ? "\"umfpack\"" : "\"fgmres\"");
   s += "\n[time]\n";
   line("dt", num_or_auto(def.time.dt), "s");
   line("end", num_or_auto(def.time.end), "s");

@@ -11,8 +11,9 @@ namespace gannet::fluid {
 /// The wall boundary condition on the fluid velocity.
 enum class WallCondition { no_slip, free_slip };
 
-/// The linear solver behind the monolithic system.
-enum class LinearSolverKind { umfpack };
+/// The linear solver behind the monolithic system: UMFPACK's direct LU, or FGMRES with a block
+/// preconditioner (a CHOLMOD Schur Laplacian), which falls back to UMFPACK when it stalls.
+enum class LinearSolverKind { umfpack, fgmres };
 
 struct FluidDef {
   double density = 1000.0;       ///< rho, kg/m^3 (> 0)

@@ -288,6 +288,13 @@ TEST_F(CaseReader, UnknownWallConditionIsAnError) {
   EXPECT_TRUE(contains(m, "\"no_slip\" or \"free_slip\""));
 }
 
+TEST_F(CaseReader, UnknownLinearSolverIsAnError) {
+  // linear_solver takes one of two words; the message, located at the --set option, lists them.
+  const std::string m = error_of(jet_text(), {"solver.linear_solver=\"pardiso\""});
+  EXPECT_TRUE(contains(m, "'solver.linear_solver'"));
+  EXPECT_TRUE(contains(m, "\"umfpack\" or \"fgmres\""));
+}
+
 TEST_F(CaseReader, InvertedBoxIsAnError) {
   // An explicit domain box needs xmin < xmax and ymin < ymax.
   const std::string m = error_of(with_line(kBoxLine, "box = [[0.1, 0.0], [-0.1, 0.2]]"));
@@ -470,6 +477,7 @@ TEST_F(CaseReader, ToTomlRoundTripsExactly) {
                                             "fluid.gravity=[0.1, -9.80665]",
                                             "fluid.spacing=0.30000000000000004e-3",
                                             "fluid.wall_condition=\"free_slip\"",
+                                            "solver.linear_solver=\"fgmres\"",
                                             "body.jet.center=[1e-20, 0.05100000000000001]",
                                             "output.progress=false",
                                             "target.plate.node_spacing=7e-4"};

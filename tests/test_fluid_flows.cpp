@@ -52,11 +52,13 @@ FluidDef water(double h, double U) {
 // along the floor and the side walls within 2%, and speeds under 1e-3 m/s after 200 steps.
 // Particles sit at cell centres, h/2 from the walls, so the contact distance is 0.6 h here; the
 // walls rise to the free surface.
-TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepth) {
+// Run with each linear solver.
+void check_hydrostatic_column(LinearSolverKind solver) {
   const double h = 0.01, g = 9.81;  // m, m/s^2
   const int n = 10;                 // 10 x 10 particles: a 0.1 m square column
   FluidDef def = water(h, std::sqrt(g * n * h));
   def.gravity = {0.0, -g};
+  def.linear_solver = solver;
   def.contact_distance = 0.6;
   const double top = (n - 0.5) * h;
   std::vector<std::array<double, 2>> tank{{0.0, top}, {0.0, 0.5 * h}, {0.0, 0.0}, {n * h, 0.0},
@@ -85,11 +87,19 @@ TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepth) {
   EXPECT_NEAR(fy, -kRho * g * fluid.area(), 0.02 * kRho * g * fluid.area());
 }
 
+TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepth) { check_hydrostatic_column(LinearSolverKind::umfpack); }
+TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepthWithFgmres) {
+  check_hydrostatic_column(LinearSolverKind::fgmres);
+}
+
 // A free block translating at 10 m/s in zero gravity: the exact solution is u = u0, p = 0.
 // |p| < 1e-6 x (1/2) rho u0^2 everywhere, and the shape is kept: every particle moves by u0 t.
-TEST(FluidFlows, TranslatingBlockHasNoPressureAndKeepsItsShape) {
+// Run with each linear solver.
+void check_translating_block(LinearSolverKind solver) {
   const double h = 0.001, u0 = 10.0;
-  FluidSolver fluid(water(h, u0), block(12, 8, h, 0.0, 0.0, u0, 0.0));
+  FluidDef def = water(h, u0);
+  def.linear_solver = solver;
+  FluidSolver fluid(def, block(12, 8, h, 0.0, 0.0, u0, 0.0));
   const Particles start = fluid.particles();
   const double dt = h / (3 * u0);
   const int steps = 30;
@@ -109,6 +119,13 @@ TEST(FluidFlows, TranslatingBlockHasNoPressureAndKeepsItsShape) {
   EXPECT_LT(pmax, 1e-6 * 0.5 * kRho * u0 * u0);
   EXPECT_LT(drift, 1e-9 * h);
   EXPECT_NEAR(fluid.area(), 11 * 7 * h * h, 1e-9 * h * h);
+}
+
+TEST(FluidFlows, TranslatingBlockHasNoPressureAndKeepsItsShape) {
+  check_translating_block(LinearSolverKind::umfpack);
+}
+TEST(FluidFlows, TranslatingBlockHasNoPressureAndKeepsItsShapeWithFgmres) {
+  check_translating_block(LinearSolverKind::fgmres);
 }
 
 // A block falling at U towards a plate from 3 h away, with dt = h/(3U): while its gap at the
