@@ -5,9 +5,10 @@
 //   block10k, block100k: square blocks of 100 x 100 and 316 x 316 particles falling at 5 m/s
 //             onto a plate that spans them, warmed up 10 steps into contact.
 //
-// Warm-up runs once per case, outside the timed loop. After the benchmarks, main prints the
-// per-Picard-iteration cost of the jet and the growth exponent of the step time from the 10k to
-// the 100k block, beside their targets.
+// Each case runs with both linear solvers, UMFPACK and FGMRES (`--benchmark_filter=fgmres` picks
+// one). Warm-up runs once per case and solver, outside the timed loop. After the benchmarks, main
+// prints for each solver the per-Picard-iteration cost of the jet and the growth exponent of the
+// step time from the 10k to the 100k block, beside their targets.
 
 #include <benchmark/benchmark.h>
 
@@ -25,6 +26,7 @@ namespace {
 using gannet::Box;
 using gannet::fluid::FluidDef;
 using gannet::fluid::FluidSolver;
+using gannet::fluid::LinearSolverKind;
 using gannet::fluid::Particles;
 using gannet::fluid::StepStats;
 using gannet::fluid::WallNodes;
@@ -114,20 +116,27 @@ StepStats advance(FluidSolver& solver, const Case& c, int& retries) {
   }
 }
 
-void BM_FluidStep(benchmark::State& state, const std::string& name, Case (*make)()) {
-  // Warm up once per process, outside the timed loop; later runs restart from the same state.
+void BM_FluidStep(benchmark::State& state, const std::string& name, Case (*make)(),
+                  LinearSolverKind kind) {
+  // Warm up once per case, with UMFPACK, outside the timed loop: both solvers then start from the
+  // same state and solve the same systems (the two runs' trajectories would drift apart).
   static std::map<std::string, FluidSolver::State> warm;
+  const std::string case_name = name.substr(0, name.find('/'));
   Case c = make();
-  FluidSolver solver(c.def, c.particles);
+  FluidDef timed_def = c.def;
+  timed_def.linear_solver = kind;
+  FluidSolver solver(timed_def, c.particles);
   int k = 0, retries = 0;
   try {
-    if (auto it = warm.find(name); it != warm.end()) {
-      solver.restore_state(it->second);
-    } else {
-      solver.initialize(c.walls);
-      for (; k < c.warmup; ++k) advance(solver, c, retries);
-      warm.emplace(name, solver.save_state());
+    auto it = warm.find(case_name);
+    if (it == warm.end()) {
+      c.def.linear_solver = LinearSolverKind::umfpack;
+      FluidSolver warmer(c.def, c.particles);
+      warmer.initialize(c.walls);
+      for (; k < c.warmup; ++k) advance(warmer, c, retries);
+      it = warm.emplace(case_name, warmer.save_state()).first;
     }
+    solver.restore_state(it->second);
   } catch (const gannet::NumericalError& e) {
     state.SkipWithError(("warm-up step " + std::to_string(k + 1) + " failed: " + e.what()).c_str());
     return;
@@ -137,7 +146,7 @@ void BM_FluidStep(benchmark::State& state, const std::string& name, Case (*make)
 
   // Sums over the timed steps: wall time and its parts, s; Picard iterations; particles; dofs.
   double wall = 0, remesh = 0, assemble = 0, solve = 0, move = 0;  // s
-  double picard = 0, particles = 0, dofs = 0;
+  double picard = 0, particles = 0, dofs = 0, krylov = 0, fallbacks = 0;
   for (auto _ : state) {
     StepStats s;
     const auto t0 = std::chrono::steady_clock::now();
@@ -150,6 +159,7 @@ void BM_FluidStep(benchmark::State& state, const std::string& name, Case (*make)
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     remesh += s.seconds_remesh, assemble += s.seconds_assemble, solve += s.seconds_solve;
     move += s.seconds_move, picard += s.picard_iterations;
+    krylov += s.linear_iterations, fallbacks += s.linear_fallbacks;
     particles += static_cast<double>(solver.particles().size());
     dofs += static_cast<double>(s.dofs);
   }
@@ -166,48 +176,64 @@ void BM_FluidStep(benchmark::State& state, const std::string& name, Case (*make)
   state.counters["ms_per_picard"] = 1e3 * (assemble + solve) / picard;
   state.counters["particles"] = avg(particles);
   state.counters["dofs"] = avg(dofs);
-  state.counters["retries"] = retries;  // halvings of dt in the timed steps
+  state.counters["krylov_per_picard"] = krylov / picard;  // FGMRES iterations per solve
+  state.counters["fallbacks"] = fallbacks;  // solves handed from FGMRES to UMFPACK
+  state.counters["retries"] = retries;      // halvings of dt in the timed steps
   state.counters["warmup_retries"] = warmup_retries;
 
   const double n = static_cast<double>(state.iterations());
   g_measured[name] = {particles / n, wall / n, 1e3 * (assemble + solve) / picard};
 }
 
+Case block10k() { return block(100); }
+Case block100k() { return block(316); }
+
+/// Registers every case with each solver, as "<case>/<solver>".
+void register_cases() {
+  struct Entry {
+    const char* name;
+    Case (*make)();
+    int steps;
+  };
+  const Entry cases[] = {{"jet", jet, 20}, {"block10k", block10k, 5}, {"block100k", block100k, 3}};
+  const std::pair<const char*, LinearSolverKind> solvers[] = {{"umfpack", LinearSolverKind::umfpack},
+                                                              {"fgmres", LinearSolverKind::fgmres}};
+  for (const Entry& c : cases)
+    for (const auto& [solver, kind] : solvers) {
+      const std::string name = std::string(c.name) + "/" + solver;
+      benchmark::RegisterBenchmark(("BM_FluidStep/" + name).c_str(), BM_FluidStep, name, c.make, kind)
+          ->Iterations(c.steps)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+}
+
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_FluidStep, jet, std::string("jet"), jet)
-    ->Iterations(20)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_FluidStep, block10k, std::string("block10k"), [] { return block(100); })
-    ->Iterations(5)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_FluidStep, block100k, std::string("block100k"), [] { return block(316); })
-    ->Iterations(3)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-
 int main(int argc, char** argv) {
+  register_cases();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
 
   std::printf("\nTargets (step time: wall time of FluidSolver::step, retries included):\n");
-  if (auto it = g_measured.find("jet"); it != g_measured.end())
-    std::printf("  jet, %.0f particles: %.2f ms per Picard iteration (target <= %.1f ms): %s\n",
-                it->second.particles, it->second.picard_ms, kTargetPicardMs,
-                it->second.picard_ms <= kTargetPicardMs ? "met" : "NOT met");
-  const auto a = g_measured.find("block10k"), b = g_measured.find("block100k");
-  if (a != g_measured.end() && b != g_measured.end()) {
-    const double exponent = std::log(b->second.step_s / a->second.step_s) /
-                            std::log(b->second.particles / a->second.particles);
-    std::printf(
-        "  growth 10k -> 100k: %.3f s / %.3f s per step over %.0f / %.0f particles: "
-        "N^%.2f (target <= N^%.1f): %s\n",
-        b->second.step_s, a->second.step_s, b->second.particles, a->second.particles, exponent,
-        kTargetExponent, exponent <= kTargetExponent ? "met" : "NOT met");
+  for (const char* solver : {"umfpack", "fgmres"}) {
+    const auto measured = [&](const char* c) { return g_measured.find(std::string(c) + "/" + solver); };
+    if (auto it = measured("jet"); it != g_measured.end())
+      std::printf("  %s, jet, %.0f particles: %.2f ms per Picard iteration (target <= %.1f ms): %s\n",
+                  solver, it->second.particles, it->second.picard_ms, kTargetPicardMs,
+                  it->second.picard_ms <= kTargetPicardMs ? "met" : "NOT met");
+    const auto a = measured("block10k"), b = measured("block100k");
+    if (a != g_measured.end() && b != g_measured.end()) {
+      const double exponent = std::log(b->second.step_s / a->second.step_s) /
+                              std::log(b->second.particles / a->second.particles);
+      std::printf(
+          "  %s, growth 10k -> 100k: %.3f s / %.3f s per step over %.0f / %.0f particles: "
+          "N^%.2f (target <= N^%.1f): %s\n",
+          solver, b->second.step_s, a->second.step_s, b->second.particles, a->second.particles,
+          exponent, kTargetExponent, exponent <= kTargetExponent ? "met" : "NOT met");
+    }
   }
   return 0;
 }
