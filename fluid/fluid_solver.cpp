@@ -24,6 +24,24 @@ double seconds_since(Clock::time_point t0) {
 /// Steps between two Hilbert reorderings of the particle arrays.
 constexpr long kReorderInterval = 10;
 
+/// The unit tangent of the wall at each wall node: the mean of its segments' directions.
+std::vector<Vec2> wall_tangents(const WallNodes& w) {
+  std::vector<Vec2> t(w.size(), Vec2{0.0, 0.0});
+  for (const auto& s : w.segments) {
+    Vec2 d{w.x[s[1]] - w.x[s[0]], w.y[s[1]] - w.y[s[0]]};
+    const double len = norm(d);
+    if (len <= 0.0) continue;
+    d = (1.0 / len) * d;
+    t[s[0]] = t[s[0]] + d;
+    t[s[1]] = t[s[1]] + d;
+  }
+  for (auto& v : t) {
+    const double len = norm(v);
+    v = len > 0.0 ? (1.0 / len) * v : Vec2{1.0, 0.0};
+  }
+  return t;
+}
+
 /// Marks for removal each particle of a fluid-wall triangle that is closer than `clearance` to a
 /// wall segment next to that triangle's wall nodes, or behind it. Returns how many.
 int remove_at_wall(const Particles& P, const Mesh& mesh, const WallNodes& w, double clearance,
@@ -375,7 +393,8 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   // The unknowns and the system's pattern, once per remesh.
   clock = Clock::now();
   const std::size_t np = P.size(), nw = walls.size(), nn = np + nw;
-  const DofMap dofs = number_dofs(mesh, np, walls, def_.wall_condition);
+  const bool slip = def_.wall_condition == WallCondition::free_slip;
+  const DofMap dofs = number_dofs(mesh, np, walls, slip ? wall_tangents(walls) : std::vector<Vec2>{});
   stats.dofs = static_cast<std::size_t>(dofs.count);
   const bool schur = solver_->needs_schur();
   PspgSystem system(mesh, dofs, schur);

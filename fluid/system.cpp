@@ -11,24 +11,6 @@ namespace gannet::fluid {
 
 namespace {
 
-/// The unit tangent of the wall at each wall node: the mean of its segments' directions.
-std::vector<Vec2> wall_tangents(const WallNodes& w) {
-  std::vector<Vec2> t(w.size(), Vec2{0.0, 0.0});
-  for (const auto& s : w.segments) {
-    Vec2 d{w.x[s[1]] - w.x[s[0]], w.y[s[1]] - w.y[s[0]]};
-    const double len = norm(d);
-    if (len <= 0.0) continue;
-    d = (1.0 / len) * d;
-    t[s[0]] = t[s[0]] + d;
-    t[s[1]] = t[s[1]] + d;
-  }
-  for (auto& v : t) {
-    const double len = norm(v);
-    v = len > 0.0 ? (1.0 / len) * v : Vec2{1.0, 0.0};
-  }
-  return t;
-}
-
 /// Pins the pressure at one node of each connected part of the domain that has no p = 0 node,
 /// and closes the gaps in the numbering. Returns how many were pinned.
 int pin_pressures(const Mesh& mesh, std::vector<NodeDofs>& dofs, int& ndof) {
@@ -126,13 +108,12 @@ Eigen::VectorXd DofMap::to_vector(const std::vector<double>& vx, const std::vect
 }
 
 DofMap number_dofs(const Mesh& mesh, std::size_t particles, const WallNodes& walls,
-                   WallCondition condition) {
+                   const std::vector<Vec2>& tangents) {
   const std::size_t np = particles, nn = np + walls.size();
   DofMap map;
   std::vector<NodeDofs>& dofs = map.nodes;
   dofs.resize(nn);
-  const bool slip = condition == WallCondition::free_slip;
-  const std::vector<Vec2> tangents = slip ? wall_tangents(walls) : std::vector<Vec2>{};
+  const bool slip = !tangents.empty();
   int ndof = 0;
   for (std::size_t n = 0; n < nn; ++n) {
     if (!mesh.in_element[n]) continue;

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "common/vec2.hpp"
-#include "fluid/fluid_def.hpp"
 #include "fluid/linear_solver.hpp"
 #include "fluid/mesh.hpp"
 #include "fluid/pspg.hpp"
@@ -44,12 +43,13 @@ struct DofMap {
                             const std::vector<double>& p) const;
 };
 
-/// Numbers the unknowns of the nodes in elements: wall nodes take the wall velocity (only its
-/// normal part with free slip), free-surface particles p = 0, and a connected part of the
-/// domain with no p = 0 node gets its pressure pinned at one node, or it would be singular.
-/// `particles` is the particle count of the mesh.
+/// Numbers the unknowns of the nodes in elements: wall nodes take the wall velocity (no slip),
+/// or only its normal part (free slip: `tangents` holds the unit wall tangent at each wall node;
+/// empty for no slip), free-surface particles p = 0, and a connected part of the domain with no
+/// p = 0 node gets its pressure pinned at one node, or it would be singular. `particles` is the
+/// particle count of the mesh.
 DofMap number_dofs(const Mesh& mesh, std::size_t particles, const WallNodes& walls,
-                   WallCondition condition);
+                   const std::vector<Vec2>& tangents);
 
 /// Nodal fields that the assembly reads, per node.
 struct NodalFields {

@@ -36,7 +36,7 @@ struct ImpactSystem {
       if (k > -4) walls.segments.push_back({k + 3, k + 4});
     }
     mesh = build_mesh(px, py, walls.x, walls.y, walls.segments, {h, 1.2, 0.4});
-    dofs = number_dofs(mesh, px.size(), walls, WallCondition::no_slip);
+    dofs = number_dofs(mesh, px.size(), walls, {});  // no slip
     const std::size_t nn = px.size() + walls.size();
     fields.x = px, fields.y = py;
     fields.x.insert(fields.x.end(), walls.x.begin(), walls.x.end());
