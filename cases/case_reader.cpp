@@ -517,7 +517,7 @@ class Reader {
   void read_solver(const Scope& s, fluid::FluidDef& f) const {
     f.picard_tolerance = number(s, "picard_tolerance", f.picard_tolerance, kUnitOpen, "", "1.0e-6");
     f.picard_max_iterations = integer(s, "picard_max_iterations", f.picard_max_iterations, 1, "10");
-    f.linear_solver = choice(s, "linear_solver", "umfpack", {"umfpack", "fgmres"}) == "umfpack"
+    f.linear_solver = choice(s, "linear_solver", "fgmres", {"umfpack", "fgmres"}) == "umfpack"
                           ? fluid::LinearSolverKind::umfpack
                           : fluid::LinearSolverKind::fgmres;
   }

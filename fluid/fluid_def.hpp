@@ -33,7 +33,7 @@ struct FluidDef {
   WallCondition wall_condition = WallCondition::no_slip;
   double picard_tolerance = 1.0e-6;  ///< relative velocity increment that ends Picard
   int picard_max_iterations = 10;    ///< Picard iterations before the step is declared failed
-  LinearSolverKind linear_solver = LinearSolverKind::umfpack;
+  LinearSolverKind linear_solver = LinearSolverKind::fgmres;
   Box domain{{-1.0, -1.0}, {1.0, 1.0}};  ///< particles leaving this box are removed, m
 };
 

@@ -112,16 +112,19 @@ TEST(FluidMass, CorrectionRestoresTheReferenceArea) {
   }
 }
 
-// A block that hits a plate at 10 m/s and spreads over it, with particles added and removed and
-// spray flying off: the reference volumes add up to the initial area at every step (to
-// round-off), and the fluid domain's area stays within 1% of it (REFERENCE.md).
+// A block 15 h wide and 60 h tall that hits a plate at 10 m/s and spreads over it, with
+// particles added and removed and spray flying off: the reference volumes add up to the initial
+// area at every step (to round-off), and the fluid domain's area stays within 1% of it
+// (REFERENCE.md). The contact alone makes area: the block meets the plate less than
+// contact_distance h away, and that strip becomes fluid at once, 1/3 h over its width here, or
+// 0.56% of the area; so a block much shorter than this could not meet 1% at all.
 TEST(FluidMass, ImpactKeepsTheAreaWithinOnePercent) {
   const double h = 0.001, u0 = 10.0, dt = h / (3 * u0);
-  FluidSolver fluid(water(h, u0), block(11, 31, h, -0.005, h, 0.0, -u0));
-  const WallNodes walls = plate(-0.04, 0.04, h);
+  FluidSolver fluid(water(h, u0), block(16, 61, h, -0.0075, h, 0.0, -u0));
+  const WallNodes walls = plate(-0.1, 0.1, h);
   fluid.initialize(walls);
   const double a0 = fluid.area();
-  ASSERT_NEAR(a0, 10 * 30 * h * h, 1e-9 * a0);
+  ASSERT_NEAR(a0, 15 * 60 * h * h, 1e-9 * a0);
   int changed = 0;
   double worst = 0.0;
   for (int k = 0; k < 150; ++k) {
