@@ -197,6 +197,13 @@ TEST_F(CaseReader, NegativeSpacingIsAnError) {
   expect_located(m, kSpacingLine, "fluid.spacing");
 }
 
+TEST_F(CaseReader, MassCorrectionOutOfRangeIsAnError) {
+  // The mass correction restores a fraction of the area error per step: in [0, 1].
+  const std::string m = error_of(with_line(kWallLine, "mass_correction = 1.5"));
+  expect_located(m, kWallLine, "fluid.mass_correction");
+  EXPECT_TRUE(contains(m, "must be a number in [0, 1], not 1.5"));
+}
+
 TEST_F(CaseReader, ZeroDtIsAnError) {
   // An explicit time step must be > 0.
   const std::string m = error_of(with_line(kDtLine, "dt = 0.0"));
@@ -421,6 +428,7 @@ void expect_same(const CaseDef& a, const CaseDef& b) {
   EXPECT_EQ(f.omega, g.omega);
   EXPECT_EQ(f.gamma, g.gamma);
   EXPECT_EQ(f.contact_distance, g.contact_distance);
+  EXPECT_EQ(f.mass_correction, g.mass_correction);
   EXPECT_EQ(a.scaling_velocity_auto, b.scaling_velocity_auto);
   EXPECT_EQ(f.scaling_velocity, g.scaling_velocity);
   EXPECT_EQ(f.wall_condition, g.wall_condition);
