@@ -7,39 +7,12 @@
 
 #include "common/error.hpp"
 #include "fluid/fluid_solver.hpp"
+#include "fluid_fixtures.hpp"
 
 using namespace gannet::fluid;
+using namespace gannet::fluid::fixtures;
 
 namespace {
-
-constexpr double kRho = 1000.0;  // kg/m^3
-
-Particles block(int nx, int ny, double h, double x0, double y0, double vx = 0.0, double vy = 0.0) {
-  Particles P;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) P.push_back(x0 + i * h, y0 + j * h, vx, vy);
-  return P;
-}
-
-FluidDef water(double h, double U) {
-  FluidDef d;
-  d.density = kRho;
-  d.viscosity = 1e-3;
-  d.spacing = h;
-  d.scaling_velocity = U;
-  d.domain = {{-1.0, -1.0}, {1.0, 1.0}};
-  return d;
-}
-
-/// A plate y = 0 from x0 to x1 with nodes h apart, m.
-WallNodes plate(double x0, double x1, double h) {
-  WallNodes w;
-  const int n = static_cast<int>(std::lround((x1 - x0) / h));
-  for (int k = 0; k <= n; ++k) w.x.push_back(x0 + k * h), w.y.push_back(0.0);
-  w.vx.assign(w.x.size(), 0.0), w.vy.assign(w.x.size(), 0.0), w.owner.assign(w.x.size(), 0);
-  for (int k = 0; k < n; ++k) w.segments.push_back({k, k + 1});
-  return w;
-}
 
 double total(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
 
@@ -121,7 +94,7 @@ TEST(FluidMass, CorrectionRestoresTheReferenceArea) {
 TEST(FluidMass, ImpactKeepsTheAreaWithinOnePercent) {
   const double h = 0.001, u0 = 10.0, dt = h / (3 * u0);
   FluidSolver fluid(water(h, u0), block(16, 61, h, -0.0075, h, 0.0, -u0));
-  const WallNodes walls = plate(-0.1, 0.1, h);
+  const WallNodes walls = polyline({{-0.1, 0.0}, {0.1, 0.0}}, h);
   fluid.initialize(walls);
   const double a0 = fluid.area();
   ASSERT_NEAR(a0, 15 * 60 * h * h, 1e-9 * a0);
