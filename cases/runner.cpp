@@ -65,9 +65,11 @@ class RunOutput {
         write_profile(probe, probe.def->times[probe.next_time++]);
     }
     row.push_back(static_cast<double>(r.penetrations));
+    row.push_back(static_cast<double>(r.retries));
     row.push_back(static_cast<double>(r.coupling_iterations));
     row.push_back(r.coupling_residual);
     penetrations_ += r.penetrations;
+    retries_ += r.retries;
     history_.add_row(row);
   }
 
@@ -119,6 +121,8 @@ class RunOutput {
 
   /// Particles put back across a wall so far (penetration recovery).
   std::size_t penetrations() const { return penetrations_; }
+  /// Halvings of dt over the run (failed attempts that were retried).
+  long retries() const { return retries_; }
 
  private:
   std::vector<std::string> history_columns() const {
@@ -129,6 +133,7 @@ class RunOutput {
     for (const auto& p : def_.probes)
       if (p.type == "point") c.push_back(p.name + ".p");
     c.push_back("penetrations");
+    c.push_back("retries");
     c.push_back("coupling_iterations");
     c.push_back("coupling_residual");
     return c;
@@ -208,6 +213,7 @@ class RunOutput {
   postproc::FragmentTracker tracker_;
   int frames_ = 0;
   std::size_t penetrations_ = 0;  ///< particles put back across a wall, whole run
+  long retries_ = 0;              ///< halvings of dt, whole run
 };
 
 /// The progress line: steps, simulated time, time per step, ETA.
@@ -264,6 +270,12 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
     while (sim->is_ongoing()) {
       const coupling::StepReport r = sim->advance();
       output.record(r);
+      if (r.retries > 0) {
+        progress.end_line();
+        std::fprintf(stderr, "gannet: step %ld (t = %.6g s) was retried with dt = %.4g s; it failed at\n",
+                     r.step, r.time, r.dt);
+        for (const auto& f : r.failures) std::fprintf(stderr, "  %s\n", f.c_str());
+      }
       if (!r.coupling_converged) {
         progress.end_line();
         std::fprintf(stderr,
@@ -297,8 +309,11 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
     std::fprintf(stderr, "gannet: rendered %zu frame(s) into %s%s\n", r.frames, (out_dir / "render").string().c_str(),
                  r.animation.empty() ? "" : (", animation " + r.animation.string()).c_str());
   }
-  std::fprintf(stderr, "gannet: %s done: %ld steps to t = %.6g s, %zu particles put back across a wall; results in %s\n",
-               def.name.c_str(), sim->steps(), sim->time(), output.penetrations(), out_dir.string().c_str());
+  std::fprintf(stderr,
+               "gannet: %s done: %ld steps to t = %.6g s, %ld retried at a smaller dt, %zu particles put "
+               "back across a wall; results in %s\n",
+               def.name.c_str(), sim->steps(), sim->time(), output.retries(), output.penetrations(),
+               out_dir.string().c_str());
   return kExitSuccess;
 }
 

@@ -232,6 +232,7 @@ StepReport Simulation::advance() {
       report.time = time_;
       report.dt = dt;
       report.retries = attempt;
+      report.failures = std::move(failures);
       dt_try_ = std::min(def_.dt, 2.0 * dt);  // grow back towards the nominal step
       return report;
     } catch (const NumericalError& e) {

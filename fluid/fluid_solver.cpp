@@ -475,6 +475,29 @@ void pull_back_inverted(NodalFields& f, const Mesh& mesh, const Particles& P, Pi
   }
 }
 
+/// The first iterate is u^n. At an impact corner, where particles are flung sideways, its
+/// midpoint configuration can already invert an element although the solution would not. Such a
+/// guess is scaled towards no particle displacement (the mesh of x^n, which is valid) until no
+/// element inverts, so that a step fails only when its iterates do, not its first guess.
+/// Returns the scale applied, 1 when the guess was kept.
+double make_first_guess_valid(NodalFields& f, const Mesh& mesh, const Particles& P, PicardState& it,
+                              const WallNodes& old_walls, const WallNodes& walls, double dt) {
+  auto configuration_valid = [&] {
+    set_midpoint_configuration(f, P, it, old_walls, walls, dt);
+    for (const auto& t : mesh.triangles)
+      if (signed_area(f.x[t[0]], f.y[t[0]], f.x[t[1]], f.y[t[1]], f.x[t[2]], f.y[t[2]]) <= 0.0) return false;
+    return true;
+  };
+  double scale = 1.0;
+  for (int back = 0; back < 6 && !configuration_valid(); ++back) {
+    const double next = back == 5 ? 0.0 : 0.5 * scale;
+    for (std::size_t i = 0; i < P.size(); ++i) it.ux[i] *= next / scale, it.uy[i] *= next / scale;
+    scale = next;
+    if (scale == 0.0) break;
+  }
+  return scale;
+}
+
 /// Solves the assembled system into sol (on entry, the initial guess) and checks that the
 /// solution is finite, naming where it is not.
 void solve_system(LinearSolver& solver, const PspgSystem& system, const DofMap& dofs,
@@ -629,10 +652,11 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     fields.un[np + j] = old_walls.vx[j], fields.vn[np + j] = old_walls.vy[j];
     p_start[np + j] = next.loads.p[j];
   }
-  Eigen::VectorXd sol = dofs.to_vector(it.ux, it.uy, p_start);
-
   const ElementParams element_params{def_.density, def_.viscosity, def_.gravity.x,
                                      def_.gravity.y, def_.scaling_velocity, dt};
+  if (make_first_guess_valid(fields, mesh, P, it, old_walls, walls, dt) < 1.0) stats.first_guess_scaled = true;
+  Eigen::VectorXd sol = dofs.to_vector(it.ux, it.uy, p_start);
+
   const double velocity_floor = 1e-6 * def_.scaling_velocity * std::sqrt(static_cast<double>(nn));
   for (int k = 0; k < def_.picard_max_iterations && !it.converged; ++k) {
     clock = Clock::now();

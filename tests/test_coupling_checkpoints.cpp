@@ -171,6 +171,9 @@ TEST(CouplingCheckpoints, AFailureAfterTheFluidStepIsRetriedFromBothCheckpoints)
     std::vector<StepReport> reports;
     for (int s = 0; s < 5; ++s) reports.push_back(sim.advance());
     EXPECT_EQ(reports[2].retries, 1);
+    ASSERT_EQ(reports[2].failures.size(), 1u);  // what the run prints for the retried step
+    EXPECT_NE(reports[2].failures[0].find("the flaky wall failed on purpose"), std::string::npos);
+    EXPECT_TRUE(reports[3].failures.empty());
     EXPECT_EQ(reports[2].dt, 0.5 * kDt);
     EXPECT_EQ(reports[3].dt, kDt);
     EXPECT_EQ(flaky->saves_, 6);     // one per attempt
