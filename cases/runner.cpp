@@ -68,6 +68,8 @@ class RunOutput {
     row.push_back(static_cast<double>(r.retries));
     row.push_back(static_cast<double>(r.coupling_iterations));
     row.push_back(r.coupling_residual);
+    const Vec2 momentum = fluid.momentum();
+    row.push_back(momentum.x), row.push_back(momentum.y);
     penetrations_ += r.penetrations;
     retries_ += r.retries;
     history_.add_row(row);
@@ -136,6 +138,7 @@ class RunOutput {
     c.push_back("retries");
     c.push_back("coupling_iterations");
     c.push_back("coupling_residual");
+    c.push_back("momentum_x"), c.push_back("momentum_y");
     return c;
   }
 

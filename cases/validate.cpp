@@ -813,19 +813,15 @@ class Studies {
       for (std::size_t k = 0; k < t.size(); ++k)
         along[k] = h.column(fx)[k] * r.direction.x + h.column(fy)[k] * r.direction.y;
       const double p0 = r.rho * h.column("area")[0] * r.u0;  // N s/m
-      const double impulse = integrate(t, along, t.front(), t.back());
+      const double impulse = step_integral(t, along);
       res_.checks.push_back(reported("bookkeeping",
                                      fmt::format("plate impulse / momentum, {}", r.name),
                                      fmt::format("{} = {:.4g} N s/m", ref_text, p0),
                                      fmt::format("{:.4f} (to t − t0 = {:.3g} T)", impulse / p0,
                                                  (t.back() - r.t0.value_or(0.0)) / r.duration())));
-      const Table frag = read_table(r.dir / "fragments.csv");
-      const auto& ft = frag.column("t");
-      double left = 0.0;  // the fluid's momentum along the motion at the last frame, N s/m
-      for (std::size_t k = 0; k < ft.size(); ++k)
-        if (ft[k] == ft.back())
-          left += r.rho * frag.column("area")[k] *
-                  (frag.column("vx")[k] * r.direction.x + frag.column("vy")[k] * r.direction.y);
+      // The fluid's momentum along the motion at the end, N s/m, with the solver's lumped masses.
+      const double left =
+          h.column("momentum_x").back() * r.direction.x + h.column("momentum_y").back() * r.direction.y;
       const double balance = (impulse + left) / p0;
       res_.checks.push_back(checked("bookkeeping", balance_name, ref_text,
                                     fmt::format("{} (impulse {:.4f} + fluid's at the end {:.4f})",
@@ -950,14 +946,16 @@ std::vector<std::string> notes(bool quick) {
       "whose slope reaches 0.85 p0 per L, about 0.04 p0 per spacing.",
       "**Area drift**: the largest |A(t) − A(0)|/A(0) of the history's `area` over the whole "
       "run, within 1% (REFERENCE.md).",
-      "**Momentum**: the plate impulse is ∫ F·d dt over the run (F the plate's force, d the "
-      "body's direction of motion), against the body's momentum ρ A(0) u0. The run ends at "
-      "t0 + 1.2 T, when part of the fluid still moves towards the plate, so the impulse alone "
-      "is reported only. The balance adds the momentum along d that the fluid still carries "
-      "at the last frame (fragments.csv: each fragment's area × mean particle velocity) and "
-      "is checked within 5%: that estimate weights the particles equally, PFEM remeshing "
-      "does not conserve momentum exactly (particles added with interpolated velocities, "
-      "removed near walls), and the mass itself may drift by the 1% of the area check.",
+      "**Momentum**: the plate impulse is Σ F_n·d dt_n over the steps (F_n the plate's force "
+      "in step n, the implicit Euler reaction over that step, so each row counts for its own "
+      "dt; d the body's direction of motion), against the body's momentum ρ A(0) u0. The run "
+      "ends at t0 + 1.2 T, when part of the fluid still moves towards the plate, so the "
+      "impulse alone is reported only. The balance adds the momentum along d that the fluid "
+      "still carries at the end (history.csv `momentum_x`, `momentum_y`: the particles' "
+      "velocities with lumped nodal masses) and is checked within 5%: PFEM remeshing does not "
+      "conserve momentum exactly (particles added with interpolated velocities, removed near "
+      "walls, lumped masses that change with the mesh), and the mass itself may drift by the "
+      "1% of the area check.",
       "**Birds**: p/P_s against t u0/L with P_s = ½ ρ u0², t from first contact. The plateau "
       "is the time mean over t u0/L in [0.3, 0.7], within 15% of 1; the drop is the first "
       "time from t u0/L = 0.3 (the plateau window's start) at which p/P_s falls below 0.5, "

@@ -147,6 +147,14 @@ double integrate(std::span<const double> t, std::span<const double> y, double a,
   return sum;
 }
 
+double step_integral(std::span<const double> t, std::span<const double> y) {
+  if (t.size() != y.size())
+    throw std::invalid_argument(fmt::format("step_integral: {} times but {} values", t.size(), y.size()));
+  double sum = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) sum += y[i] * (t[i] - t[i - 1]);
+  return sum;
+}
+
 double time_mean(std::span<const double> t, std::span<const double> y, double a, double b) {
   if (!(b > a))
     throw std::domain_error(fmt::format("time_mean: an empty window [{:.6g}, {:.6g}]", a, b));

@@ -47,6 +47,13 @@ double interpolate(std::span<const double> x, std::span<const double> y, double 
 /// inside [t.front(), t.back()].
 double integrate(std::span<const double> t, std::span<const double> y, double a, double b);
 
+/// The integral of a quantity that holds over each step: sum over i >= 1 of y[i] (t[i] - t[i-1]),
+/// in the unit of y times t. A history row's force is the implicit Euler reaction of the step
+/// that ends at t[i], so this is the impulse the discrete momentum balance sees. The trapezoid
+/// rule would spread an impact spike over the neighbouring steps, and overstates it when they
+/// are longer (after a retry at dt/2). Throws std::invalid_argument when the sizes differ.
+double step_integral(std::span<const double> t, std::span<const double> y);
+
 /// The time-weighted mean of y over [a, b], a < b: integrate(t, y, a, b) / (b - a).
 double time_mean(std::span<const double> t, std::span<const double> y, double a, double b);
 

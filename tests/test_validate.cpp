@@ -107,6 +107,16 @@ TEST(ValidateMetrics, IntegrateInterpolatesTheWindowEndsAndSkipsRepeatedTimes) {
   EXPECT_THROW(time_mean(t, y, 0.5, 0.5), std::domain_error);
 }
 
+TEST(ValidateMetrics, StepIntegralWeightsEachRowByItsOwnStep) {
+  // An impact spike F in a retried step of dt/2 between steps of dt: its impulse is F dt/2. The
+  // trapezoid rule would give F (dt/2 + dt)/2, 1.5 times too much.
+  const double F = 1.0e5, dt = 2.0e-5;  // N/m, s
+  const std::vector<double> t{0.0, dt, 1.5 * dt, 2.5 * dt}, y{0.0, 0.0, F, 0.0};
+  EXPECT_DOUBLE_EQ(step_integral(t, y), 0.5 * F * dt);
+  EXPECT_DOUBLE_EQ(integrate(t, y, 0.0, t.back()), 0.75 * F * dt);
+  EXPECT_THROW(step_integral(t, std::vector<double>{1.0}), std::invalid_argument);
+}
+
 TEST(ValidateMetrics, RmsDifferenceOfKnownCurves) {
   const double T = 0.01;
   std::vector<double> ta, ya, tb, yb;
