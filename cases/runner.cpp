@@ -70,6 +70,7 @@ class RunOutput {
     row.push_back(r.coupling_residual);
     const Vec2 momentum = fluid.momentum();
     row.push_back(momentum.x), row.push_back(momentum.y);
+    row.push_back(fluid.reference_volume());
     penetrations_ += r.penetrations;
     retries_ += r.retries;
     history_.add_row(row);
@@ -139,6 +140,7 @@ class RunOutput {
     c.push_back("coupling_iterations");
     c.push_back("coupling_residual");
     c.push_back("momentum_x"), c.push_back("momentum_y");
+    c.push_back("reference_volume");
     return c;
   }
 

@@ -779,10 +779,15 @@ class Studies {
       for (std::size_t k = 0; k < t.size(); ++k)
         csv += fmt::format("{},{},{},{}\n", r.name, (t[k] - t0) / T, area[k] / area[0],
                            ke[0] != 0.0 ? ke[k] / ke[0] : 0.0);
-      const double drift = max_relative_drift(area);
+      // Against the fluid still in the domain: the dam break's water runs off the end of its
+      // floor and out of the domain box, which takes it out of the reference volume too.
+      const bool in_domain = h.has("reference_volume");
+      const double drift = in_domain ? max_relative_drift(area, h.column("reference_volume")) : max_relative_drift(area);
+      const double left = in_domain ? 1.0 - h.column("reference_volume").back() / area[0] : 0.0;
       res_.checks.push_back(checked("bookkeeping", fmt::format("area drift, {}", r.name),
                                     fmt::format("initial area {:.6g} mm²", area[0] * 1e6),
-                                    signed_percent(drift) + " (largest)",
+                                    signed_percent(drift) + " (largest)" +
+                                        (left > 1e-9 ? fmt::format("; {:.2f}% of the fluid left the domain box", 100 * left) : ""),
                                     fmt::format("within {:g}%", 100 * kAreaTolerance),
                                     std::abs(drift) <= kAreaTolerance));
       if (r.u0 > 0.0) momentum(r);  // the gate's water starts at rest: no momentum to balance
@@ -944,8 +949,10 @@ std::vector<std::string> notes(bool quick) {
       "while at T/2 the run's centre pressure still carries about 5% of impact transient "
       "(README, Validation), and the wall pressure is a nodal value at h = L/20 on a profile "
       "whose slope reaches 0.85 p0 per L, about 0.04 p0 per spacing.",
-      "**Area drift**: the largest |A(t) − A(0)|/A(0) of the history's `area` over the whole "
-      "run, within 1% (REFERENCE.md).",
+      "**Area drift**: the largest |A(t) − V(t)|/A(0) over the whole run, within 1% "
+      "(REFERENCE.md), where A is the history's `area` and V its `reference_volume`: the fluid "
+      "the particles stand for, which is A(0) exactly until fluid leaves the domain box (only "
+      "the dam break's does, off the end of its floor; the report says how much).",
       "**Momentum**: the plate impulse is Σ F_n·d dt_n over the steps (F_n the plate's force "
       "in step n, the implicit Euler reaction over that step, so each row counts for its own "
       "dt; d the body's direction of motion), against the body's momentum ρ A(0) u0. The run "

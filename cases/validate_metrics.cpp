@@ -189,6 +189,15 @@ double max_relative_drift(std::span<const double> y) {
   return worst / std::abs(y[0]);
 }
 
+double max_relative_drift(std::span<const double> y, std::span<const double> reference) {
+  if (y.empty() || y[0] == 0.0 || y.size() != reference.size())
+    throw std::invalid_argument("max_relative_drift: needs a non-zero first value and a reference of the same size");
+  double worst = 0.0;
+  for (std::size_t k = 0; k < y.size(); ++k)
+    if (std::abs(y[k] - reference[k]) > std::abs(worst)) worst = y[k] - reference[k];
+  return worst / std::abs(y[0]);
+}
+
 std::optional<double> first_time_below(std::span<const double> t, std::span<const double> y,
                                        double from, double level) {
   if (t.empty() || from > t.back()) return std::nullopt;

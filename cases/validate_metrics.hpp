@@ -70,6 +70,12 @@ double rms_difference(std::span<const double> ta, std::span<const double> ya, do
 /// that maximises |y[k] - y[0]|. Throws std::invalid_argument when y is empty or y[0] == 0.
 double max_relative_drift(std::span<const double> y);
 
+/// The signed largest difference y[k] - reference[k], relative to y[0]: the drift of the fluid
+/// area from the fluid the particles stand for (history.csv `reference_volume`), which falls
+/// only when fluid leaves the domain box. Throws std::invalid_argument when the sizes differ
+/// or y[0] is 0.
+double max_relative_drift(std::span<const double> y, std::span<const double> reference);
+
 /// The first time at or after `from` where y falls below `level`, interpolated linearly between
 /// the samples; `from` itself when y(from) < level already; nullopt when it never does.
 std::optional<double> first_time_below(std::span<const double> t, std::span<const double> y,

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 
 #include "common/error.hpp"
 #include "fluid/linear_solver.hpp"
@@ -137,6 +138,59 @@ void settle_spray_volumes(Particles& P, const Mesh& mesh, const std::vector<doub
     if (mesh.fragment[i] >= 0) P.volume[i] *= scale[mesh.fragment[i]];
 }
 
+/// Each particle's fragment in the mesh of t^n, by particle id (ids survive the reordering,
+/// removals and additions of the next remesh); a particle in no fragment is left out.
+std::unordered_map<std::uint64_t, int> fragments_by_id(const Particles& P, const Mesh& mesh) {
+  std::unordered_map<std::uint64_t, int> of;
+  of.reserve(P.size());
+  for (std::size_t i = 0; i < P.size() && i < mesh.fragment.size(); ++i)
+    if (mesh.fragment[i] >= 0) of.emplace(P.id[i], mesh.fragment[i]);
+  return of;
+}
+
+/// When a body splits, its parts share its reference volume in proportion to their areas. A
+/// particle's reference volume is its share of the first mesh that held it, and that share
+/// changes as the flow carries it from the interior to the surface (a surface particle owns
+/// about half the area of an interior one), so the reference volumes of one part of a body say
+/// little about that part's area: without this rule, a sheet that pinches off a 100 m/s jet took
+/// a deficit and left its body a surplus of 1.5% of the fluid, which the correction then blew
+/// into the body. Each fragment's parent is the fragment of t^n that most of its particles come
+/// from; the parts of a parent are the bodies (of at least kSprayParticles particles, or the
+/// largest) that have it as parent, and their total reference volume is unchanged.
+void share_volume_at_splits(Particles& P, const Mesh& mesh, const std::vector<double>& owned,
+                            const std::unordered_map<std::uint64_t, int>& previous) {
+  const std::size_t np = P.size();
+  const int nf = mesh.fragment_count;
+  if (nf < 2 || previous.empty()) return;
+  std::vector<int> count(nf, 0);
+  std::vector<double> area(nf, 0.0), reference(nf, 0.0);
+  std::vector<std::unordered_map<int, int>> votes(nf);
+  for (std::size_t i = 0; i < np; ++i) {
+    const int f = mesh.fragment[i];
+    if (f < 0) continue;
+    ++count[f], area[f] += owned[i], reference[f] += P.volume[i];
+    if (const auto it = previous.find(P.id[i]); it != previous.end()) ++votes[f][it->second];
+  }
+  const int largest = *std::max_element(count.begin(), count.end());
+  const int body_size = std::min(kSprayParticles, largest);
+  std::unordered_map<int, std::vector<int>> parts;  // parent -> its body parts
+  for (int f = 0; f < nf; ++f) {
+    if (count[f] < body_size || votes[f].empty() || area[f] <= 0.0 || reference[f] <= 0.0) continue;
+    const auto parent = std::max_element(votes[f].begin(), votes[f].end(),
+                                         [](const auto& a, const auto& b) { return a.second < b.second; });
+    parts[parent->first].push_back(f);
+  }
+  std::vector<double> scale(nf, 1.0);
+  for (const auto& [parent, fs] : parts) {
+    if (fs.size() < 2) continue;
+    double v = 0.0, a = 0.0;
+    for (int f : fs) v += reference[f], a += area[f];
+    for (int f : fs) scale[f] = area[f] * (v / a) / reference[f];
+  }
+  for (std::size_t i = 0; i < np; ++i)
+    if (mesh.fragment[i] >= 0) P.volume[i] *= scale[mesh.fragment[i]];
+}
+
 /// The most a fragment's area is corrected by in one step, as a fraction of that area.
 constexpr double kMaxVolumeCorrection = 3e-3;
 /// The fraction by which a fragment's correction moves towards its target in one step.
@@ -153,12 +207,13 @@ constexpr double kCorrectionSmoothing = 0.2;
 /// rho (R/dt)^2 times the change for a body of size R, and remeshing makes the area error jitter
 /// from step to step, so an unsmoothed correction would be pressure noise.
 std::vector<double> volume_corrections(Particles& P, const Mesh& mesh, const WallNodes& w,
-                                       double beta) {
+                                       double beta, const std::unordered_map<std::uint64_t, int>& previous) {
   std::vector<double> change(mesh.triangles.size(), 0.0);
   if (beta <= 0.0 || mesh.fragment_count == 0) return change;
   const std::size_t np = P.size();
   const std::vector<double> owned = owned_volumes(mesh, P.x, P.y, w.x, w.y);
   settle_spray_volumes(P, mesh, owned);
+  share_volume_at_splits(P, mesh, owned, previous);
   const int nf = mesh.fragment_count;
   std::vector<double> area(nf, 0.0), reference(nf, 0.0), applied(nf, 0.0);
   for (std::size_t i = 0; i < np; ++i) {
@@ -623,9 +678,11 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
 
   auto clock = Clock::now();
   set_missing_volumes(P, next.mesh, old_walls, def_.spacing);
+  const auto previous_fragments = fragments_by_id(P, next.mesh);
   Mesh mesh = remesh(next, walls, def_, stats);
   stats.seconds_remesh = seconds_since(clock);
-  const std::vector<double> volume_change = volume_corrections(P, mesh, old_walls, def_.mass_correction);
+  const std::vector<double> volume_change =
+      volume_corrections(P, mesh, old_walls, def_.mass_correction, previous_fragments);
 
   // The unknowns and the system's pattern, once per remesh.
   clock = Clock::now();
@@ -704,6 +761,12 @@ std::vector<double> nodal_areas(const Particles& P, const Mesh& mesh, const Wall
 
 double FluidSolver::area() const {
   return mesh_area(state_.mesh, state_.particles.x, state_.particles.y, state_.walls.x, state_.walls.y);
+}
+
+double FluidSolver::reference_volume() const {
+  double v = 0.0;
+  for (double vi : state_.particles.volume) v += std::max(vi, 0.0);
+  return v;
 }
 
 double FluidSolver::kinetic_energy() const {

@@ -62,6 +62,9 @@ class FluidSolver {
   const WallLoads& wall_loads() const { return state_.loads; }
   /// Area of the fluid domain (the kept triangles), m^2 (per metre of depth: m^3/m).
   double area() const;
+  /// The sum of the particles' reference volumes, m^2: the initial area less the fluid that
+  /// left the domain box, whatever the mesh does (Particles::volume).
+  double reference_volume() const;
   /// Kinetic energy of the particles, with lumped nodal masses, J/m.
   double kinetic_energy() const;
   /// Momentum of the particles, with lumped nodal masses, kg m/s per metre.

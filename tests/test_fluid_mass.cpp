@@ -117,3 +117,37 @@ TEST(FluidMass, ImpactKeepsTheAreaWithinOnePercent) {
   EXPECT_GT(changed, 0);  // remeshing did add or remove particles
   EXPECT_LT(worst, 0.01);
 }
+
+// A block pulled apart: its left half moves at -U, its right half at +U, until it tears into two
+// bodies. At the split the parts share the block's reference volume in proportion to their
+// areas, although the particles of the new surfaces were interior ones (of twice a surface
+// particle's share) when the volumes were set. The total reference volume is unchanged, to
+// round-off.
+TEST(FluidMass, PartsOfASplitShareTheVolumeByArea) {
+  const double h = 0.001, U = 2.0, dt = h / (3 * U);
+  Particles P = block(20, 10, h, 0.0, 0.0);
+  for (std::size_t i = 0; i < P.size(); ++i) P.vx[i] = P.x[i] < 9.5 * h ? -U : U;
+  FluidDef def = water(h, U);
+  def.picard_max_iterations = 30;
+  FluidSolver fluid(def, P);
+  fluid.initialize(WallNodes{});
+  const double volume0 = total(fluid.particles().volume);
+  int step = 0;
+  for (; step < 60 && fluid.mesh().fragment_count < 2; ++step) fluid.step(dt, WallNodes{});
+  ASSERT_EQ(fluid.mesh().fragment_count, 2) << "no split after " << step << " steps";
+  const Particles& Q = fluid.particles();
+  const Mesh& mesh = fluid.mesh();
+  std::vector<double> volume(2, 0.0), area(2, 0.0);
+  for (std::size_t i = 0; i < Q.size(); ++i)
+    if (mesh.fragment[i] >= 0) volume[mesh.fragment[i]] += Q.volume[i];
+  for (const auto& t : mesh.triangles) {
+    const double a = 0.5 * std::abs((Q.x[t[1]] - Q.x[t[0]]) * (Q.y[t[2]] - Q.y[t[0]]) -
+                                    (Q.x[t[2]] - Q.x[t[0]]) * (Q.y[t[1]] - Q.y[t[0]]));
+    area[mesh.fragment[t[0]]] += a;
+  }
+  EXPECT_NEAR(total(Q.volume), volume0, 1e-12 * volume0);
+  // Both parts hold the same reference volume per unit area, to within what the step's motion
+  // changes after the sharing (0.09% measured). Without the sharing they differed by 3%: 1.027
+  // and 0.997, the new surface's particles of each part counting an interior share each.
+  EXPECT_NEAR(volume[0] / area[0], volume[1] / area[1], 2e-3);
+}
