@@ -513,16 +513,20 @@ void set_midpoint_configuration(NodalFields& f, const Particles& P, const Picard
     f.x[np + j] = 0.5 * (old_walls.x[j] + walls.x[j]), f.y[np + j] = 0.5 * (old_walls.y[j] + walls.y[j]);
 }
 
+/// Sets the midpoint configuration of the iterate; true when no element of it is inverted.
+bool midpoint_configuration_valid(NodalFields& f, const Mesh& mesh, const Particles& P, const PicardState& it,
+                                  const WallNodes& old_walls, const WallNodes& walls, double dt) {
+  set_midpoint_configuration(f, P, it, old_walls, walls, dt);
+  for (const auto& t : mesh.triangles)
+    if (signed_area(f.x[t[0]], f.y[t[0]], f.x[t[1]], f.y[t[1]], f.x[t[2]], f.y[t[2]]) <= 0.0) return false;
+  return true;
+}
+
 /// An iterate that inverts an element (an impact can overshoot) is pulled back towards the
 /// previous one, halving the last update, at most 4 times; the assembly reports what remains.
 void pull_back_inverted(NodalFields& f, const Mesh& mesh, const Particles& P, PicardState& it,
                         const WallNodes& old_walls, const WallNodes& walls, double dt) {
-  auto configuration_valid = [&] {
-    set_midpoint_configuration(f, P, it, old_walls, walls, dt);
-    for (const auto& t : mesh.triangles)
-      if (signed_area(f.x[t[0]], f.y[t[0]], f.x[t[1]], f.y[t[1]], f.x[t[2]], f.y[t[2]]) <= 0.0) return false;
-    return true;
-  };
+  auto configuration_valid = [&] { return midpoint_configuration_valid(f, mesh, P, it, old_walls, walls, dt); };
   for (int back = 0; back < 4 && !configuration_valid(); ++back) {
     it.last_relax *= 0.5;
     for (std::size_t n = 0; n < it.ux.size(); ++n)
@@ -534,23 +538,15 @@ void pull_back_inverted(NodalFields& f, const Mesh& mesh, const Particles& P, Pi
 /// midpoint configuration can already invert an element although the solution would not. Such a
 /// guess is scaled towards no particle displacement (the mesh of x^n, which is valid) until no
 /// element inverts, so that a step fails only when its iterates do, not its first guess.
-/// Returns the scale applied, 1 when the guess was kept.
-double make_first_guess_valid(NodalFields& f, const Mesh& mesh, const Particles& P, PicardState& it,
-                              const WallNodes& old_walls, const WallNodes& walls, double dt) {
-  auto configuration_valid = [&] {
-    set_midpoint_configuration(f, P, it, old_walls, walls, dt);
-    for (const auto& t : mesh.triangles)
-      if (signed_area(f.x[t[0]], f.y[t[0]], f.x[t[1]], f.y[t[1]], f.x[t[2]], f.y[t[2]]) <= 0.0) return false;
-    return true;
-  };
+void make_first_guess_valid(NodalFields& f, const Mesh& mesh, const Particles& P, PicardState& it,
+                            const WallNodes& old_walls, const WallNodes& walls, double dt) {
   double scale = 1.0;
-  for (int back = 0; back < 6 && !configuration_valid(); ++back) {
+  for (int back = 0; back < 6 && scale > 0.0 && !midpoint_configuration_valid(f, mesh, P, it, old_walls, walls, dt);
+       ++back) {
     const double next = back == 5 ? 0.0 : 0.5 * scale;
     for (std::size_t i = 0; i < P.size(); ++i) it.ux[i] *= next / scale, it.uy[i] *= next / scale;
     scale = next;
-    if (scale == 0.0) break;
   }
-  return scale;
 }
 
 /// Solves the assembled system into sol (on entry, the initial guess) and checks that the
@@ -711,7 +707,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   }
   const ElementParams element_params{def_.density, def_.viscosity, def_.gravity.x,
                                      def_.gravity.y, def_.scaling_velocity, dt};
-  if (make_first_guess_valid(fields, mesh, P, it, old_walls, walls, dt) < 1.0) stats.first_guess_scaled = true;
+  make_first_guess_valid(fields, mesh, P, it, old_walls, walls, dt);
   Eigen::VectorXd sol = dofs.to_vector(it.ux, it.uy, p_start);
 
   const double velocity_floor = 1e-6 * def_.scaling_velocity * std::sqrt(static_cast<double>(nn));

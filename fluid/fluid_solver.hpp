@@ -28,7 +28,6 @@ struct StepStats {
   int factorizations = 0;         ///< numerical factorizations (the others reuse one, refined)
   int linear_iterations = 0;      ///< Krylov iterations of the linear solves (0 when direct)
   int linear_fallbacks = 0;       ///< linear solves that FGMRES handed to UMFPACK
-  bool first_guess_scaled = false;  ///< u^n inverted an element and the first guess was scaled back
   std::size_t dofs = 0;           ///< unknowns of the monolithic system
   double seconds_remesh = 0.0;    ///< wall time of remeshing and particle quality, s
   double seconds_assemble = 0.0;  ///< wall time of assembly, s
