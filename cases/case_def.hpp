@@ -108,6 +108,7 @@ struct TimeDef {
   std::optional<double> dt;    ///< time step, s; nullopt = "auto": h / (3 u0)
   std::optional<double> end;   ///< end time, s; nullopt = "auto": first contact + 1.2 H/u0
   int max_retries = 4;         ///< halvings of dt tried on a failed step before exit 3
+  int hold_steps = 4;          ///< accepted steps at a reduced dt before it doubles back
 };
 
 struct OutputDef {

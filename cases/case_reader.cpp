@@ -43,7 +43,7 @@ const std::vector<TableSchema>& schema() {
        {"density", "viscosity", "gravity", "spacing", "alpha", "omega", "gamma", "contact_distance",
         "mass_correction", "scaling_velocity", "wall_condition"}},
       {"solver", false, {"picard_tolerance", "picard_max_iterations", "linear_solver"}},
-      {"time", false, {"dt", "end", "max_retries"}},
+      {"time", false, {"dt", "end", "max_retries", "hold_steps"}},
       {"domain", false, {"box"}},
       {"coupling", false, {"scheme", "omega", "tolerance", "max_iterations", "reuse"}},
       {"output", false, {"vtk_interval", "progress", "render", "render_field", "render_every"}},
@@ -526,6 +526,7 @@ class Reader {
     t.dt = number_or_auto(s, "dt", kPositive, "s", "1.0e-5");
     t.end = number_or_auto(s, "end", kPositive, "s", "0.02");
     t.max_retries = integer(s, "max_retries", t.max_retries, 0, "4");
+    t.hold_steps = integer(s, "hold_steps", t.hold_steps, 0, "4");
   }
 
   void read_domain(const Scope& s, CaseDef& def) const {
@@ -1258,6 +1259,7 @@ std::string to_toml(const CaseDef& def) {
   line("dt", num_or_auto(def.time.dt), "s");
   line("end", num_or_auto(def.time.end), "s");
   line("max_retries", fmt::format("{}", def.time.max_retries));
+  line("hold_steps", fmt::format("{}", def.time.hold_steps));
   s += "\n[domain]\n";
   line("box",
        def.domain_auto ? "\"auto\"" : fmt::format("[{}, {}]", vec(f.domain.lo), vec(f.domain.hi)),

@@ -326,6 +326,7 @@ std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
   coupling.dt = def.time.dt.value();
   coupling.end_time = def.time.end.value();
   coupling.max_retries = def.time.max_retries;
+  coupling.hold_steps = def.time.hold_steps;
   coupling.omega = def.coupling.omega;
   coupling.tolerance = def.coupling.tolerance;
   coupling.max_iterations = def.coupling.max_iterations;

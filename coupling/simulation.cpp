@@ -48,7 +48,7 @@ std::optional<Scheme> scheme_from_name(std::string_view name) {
 Simulation::Simulation(const CouplingDef& def, fluid::FluidSolver fluid,
                        std::vector<std::unique_ptr<structure::Target>> targets)
     : def_(def), fluid_(std::move(fluid)), targets_(std::move(targets)), dt_try_(def.dt) {
-  GANNET_ASSERT(def.dt > 0.0 && def.end_time > 0.0);
+  GANNET_ASSERT(def.dt > 0.0 && def.end_time > 0.0 && def.hold_steps >= 0);
   if (def.scheme == Scheme::implicit_aitken) {
     accelerator_ = std::make_unique<Aitken>(AitkenDef{def.omega});
   } else if (def.scheme == Scheme::iqn_ils) {
@@ -233,7 +233,16 @@ StepReport Simulation::advance() {
       report.dt = dt;
       report.retries = attempt;
       report.failures = std::move(failures);
-      dt_try_ = std::min(def_.dt, 2.0 * dt);  // grow back towards the nominal step
+      // A step that needed a retry sets the dt that worked; that dt is kept for hold_steps
+      // accepted steps, then doubles, and so on up to the nominal dt (a failure near the
+      // corner of an impact tends to recur at once, and each failed attempt costs a remesh,
+      // the assemblies and up to picard_max_iterations solves).
+      if (attempt > 0) {
+        dt_try_ = dt, hold_ = def_.hold_steps;
+      } else if (hold_ > 0) {
+        --hold_;
+      }
+      if (hold_ == 0 && dt_try_ < def_.dt) dt_try_ = std::min(def_.dt, 2.0 * dt_try_), hold_ = def_.hold_steps;
       return report;
     } catch (const NumericalError& e) {
       // Both sides go back to t^n; the reused columns of IQN-ILS belong to the failed path.

@@ -38,6 +38,7 @@ struct CouplingDef {
   double dt = 0.0;        ///< nominal time step, s (> 0)
   double end_time = 0.0;  ///< s (> 0)
   int max_retries = 4;    ///< halvings of dt tried on a failed step before giving up
+  int hold_steps = 4;     ///< accepted steps at a reduced dt before it doubles back, >= 0
   double omega = 0.5;     ///< implicit, iqn_ils: relaxation of the first iteration, in (0, 1]
   double tolerance =
       1e-6;  ///< implicit, iqn_ils: relative interface residual that ends a step, in (0, 1)
@@ -117,7 +118,8 @@ class Simulation {
   std::unique_ptr<Accelerator> accelerator_;  ///< implicit schemes only
   double residual_floor_ = 0.0;               ///< floor of |H(x)| in the relative residual, m
   double time_ = 0.0;
-  double dt_try_ = 0.0;
+  double dt_try_ = 0.0;  ///< the dt the next step tries first, s
+  int hold_ = 0;         ///< accepted steps still to take at dt_try_ before it doubles
   long steps_ = 0;
 };
 

@@ -442,6 +442,7 @@ void expect_same(const CaseDef& a, const CaseDef& b) {
   EXPECT_EQ(a.time.dt, b.time.dt);
   EXPECT_EQ(a.time.end, b.time.end);
   EXPECT_EQ(a.time.max_retries, b.time.max_retries);
+  EXPECT_EQ(a.time.hold_steps, b.time.hold_steps);
   EXPECT_EQ(a.coupling.scheme, b.coupling.scheme);
   EXPECT_EQ(a.output.vtk_interval, b.output.vtk_interval);
   EXPECT_EQ(a.output.progress, b.output.progress);

@@ -103,8 +103,8 @@ TEST(CouplingCheckpoints, WithAFixedTargetEverySchemeIsTheOneWayScheme) {
   }
 }
 
-/// A fixed wall far below the fluid whose advance() throws NumericalError once, at its
-/// `fail_at`-th call: a target failing after the fluid has stepped.
+/// A fixed wall far below the fluid whose advance() throws NumericalError at its `fail_at`-th
+/// call (and at its fail_also_-th): a target failing after the fluid has stepped.
 class FlakyWall final : public structure::Target {
  public:
   explicit FlakyWall(int fail_at) : fail_at_(fail_at) {
@@ -122,13 +122,15 @@ class FlakyWall final : public structure::Target {
     return 0;
   }
   void advance(double) override {
-    if (++calls_ == fail_at_) throw NumericalError("the flaky wall failed on purpose");
+    ++calls_;
+    if (calls_ == fail_at_ || calls_ == fail_also_) throw NumericalError("the flaky wall failed on purpose");
   }
   void save_state() override { ++saves_; }
   void restore_state() override { ++restores_; }
   std::vector<structure::Reported> report() const override { return {}; }
 
   int saves_ = 0, restores_ = 0;
+  int fail_also_ = 0;  ///< a second call of advance() that throws, 0 for none
 
  private:
   std::string name_ = "flaky";
@@ -137,25 +139,31 @@ class FlakyWall final : public structure::Target {
   int calls_ = 0;
 };
 
+/// The fluid stepped by hand with the given time steps, s, beside the flaky wall at rest.
+fluid::FluidSolver stepped_by_hand(const fluid::Particles& P, std::initializer_list<double> dts) {
+  fluid::FluidSolver reference(water(), P);
+  FlakyWall w(0);
+  const structure::WallGeometry g = w.wall();
+  fluid::WallNodes walls;
+  walls.x = g.x, walls.y = g.y, walls.vx = g.vx, walls.vy = g.vy;
+  walls.owner.assign(g.x.size(), 0);
+  for (int i = 0; i + 1 < static_cast<int>(g.x.size()); ++i) walls.segments.push_back({i, i + 1});
+  reference.initialize(walls);
+  for (double dt : dts) reference.step(dt, walls);
+  return reference;
+}
+
 TEST(CouplingCheckpoints, AFailureAfterTheFluidStepIsRetriedFromBothCheckpoints) {
   // A free block (no contact) and a wall whose 3rd advance throws. Step 3 is retried with
   // dt/2 from the fluid's checkpoint at t^n (the failed attempt had already stepped the fluid)
-  // and the target's, then step 4 grows back to dt: the particles equal the fluid stepped by
-  // hand with dt, dt, dt/2, dt, dt, bit for bit, in every scheme.
+  // and the target's; dt/2 is then kept for hold_steps = 2 accepted steps, and step 6 grows
+  // back to dt: the particles equal the fluid stepped by hand with dt, dt, dt/2, dt/2, dt/2,
+  // dt, dt, bit for bit, in every scheme.
   fluid::Particles P;
   for (int j = 0; j < 6; ++j)
     for (int i = 0; i < 6; ++i) P.push_back(i * kH, 0.01 + j * kH, 1.0, -kSpeed);
-  fluid::FluidSolver reference(water(), P);
-  {
-    FlakyWall w(0);
-    const structure::WallGeometry g = w.wall();
-    fluid::WallNodes walls;
-    walls.x = g.x, walls.y = g.y, walls.vx = g.vx, walls.vy = g.vy;
-    walls.owner.assign(g.x.size(), 0);
-    for (int i = 0; i + 1 < static_cast<int>(g.x.size()); ++i) walls.segments.push_back({i, i + 1});
-    reference.initialize(walls);
-    for (double dt : {kDt, kDt, 0.5 * kDt, kDt, kDt}) reference.step(dt, walls);
-  }
+  const fluid::FluidSolver reference =
+      stepped_by_hand(P, {kDt, kDt, 0.5 * kDt, 0.5 * kDt, 0.5 * kDt, kDt, kDt});
   for (Scheme scheme :
        {Scheme::one_way, Scheme::explicit_staggered, Scheme::implicit_aitken, Scheme::iqn_ils}) {
     SCOPED_TRACE(std::string(scheme_name(scheme)));
@@ -166,23 +174,71 @@ TEST(CouplingCheckpoints, AFailureAfterTheFluidStepIsRetriedFromBothCheckpoints)
     def.scheme = scheme;
     def.dt = kDt;
     def.end_time = 1.0;
+    def.hold_steps = 2;
     Simulation sim(def, fluid::FluidSolver(water(), P), std::move(targets));
     sim.initialize();
     std::vector<StepReport> reports;
-    for (int s = 0; s < 5; ++s) reports.push_back(sim.advance());
+    for (int s = 0; s < 7; ++s) reports.push_back(sim.advance());
     EXPECT_EQ(reports[2].retries, 1);
     ASSERT_EQ(reports[2].failures.size(), 1u);  // what the run prints for the retried step
     EXPECT_NE(reports[2].failures[0].find("the flaky wall failed on purpose"), std::string::npos);
     EXPECT_TRUE(reports[3].failures.empty());
     EXPECT_EQ(reports[2].dt, 0.5 * kDt);
-    EXPECT_EQ(reports[3].dt, kDt);
-    EXPECT_EQ(flaky->saves_, 6);     // one per attempt
+    EXPECT_EQ(reports[3].dt, 0.5 * kDt);  // held
+    EXPECT_EQ(reports[4].dt, 0.5 * kDt);  // held
+    EXPECT_EQ(reports[5].dt, kDt);        // grown back
+    EXPECT_EQ(reports[3].retries, 0);
+    EXPECT_EQ(flaky->saves_, 8);     // one per attempt
     EXPECT_EQ(flaky->restores_, 1);  // the failed attempt only: fixed targets need one iteration
     EXPECT_EQ(sim.fluid().particles().x, reference.particles().x);
     EXPECT_EQ(sim.fluid().particles().y, reference.particles().y);
     EXPECT_EQ(sim.fluid().particles().vy, reference.particles().vy);
-    EXPECT_DOUBLE_EQ(sim.time(), 4.5 * kDt);
+    EXPECT_DOUBLE_EQ(sim.time(), 5.5 * kDt);
   }
+}
+
+TEST(CouplingCheckpoints, WithoutAHoldTheStepAfterARetryGrowsBackAtOnce) {
+  // hold_steps = 0: the rule before the hold, dt doubles on the step after the retried one.
+  fluid::Particles P;
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 6; ++i) P.push_back(i * kH, 0.01 + j * kH, 1.0, -kSpeed);
+  const fluid::FluidSolver reference = stepped_by_hand(P, {kDt, kDt, 0.5 * kDt, kDt, kDt});
+  std::vector<std::unique_ptr<structure::Target>> targets;
+  targets.push_back(std::make_unique<FlakyWall>(3));
+  CouplingDef def;
+  def.dt = kDt;
+  def.end_time = 1.0;
+  def.hold_steps = 0;
+  Simulation sim(def, fluid::FluidSolver(water(), P), std::move(targets));
+  sim.initialize();
+  std::vector<StepReport> reports;
+  for (int s = 0; s < 5; ++s) reports.push_back(sim.advance());
+  EXPECT_EQ(reports[2].dt, 0.5 * kDt);
+  EXPECT_EQ(reports[3].dt, kDt);
+  EXPECT_EQ(sim.fluid().particles().x, reference.particles().x);
+  EXPECT_EQ(sim.fluid().particles().y, reference.particles().y);
+  EXPECT_DOUBLE_EQ(sim.time(), 4.5 * kDt);
+}
+
+TEST(CouplingCheckpoints, AStepRetriedTwiceGrowsBackOneHalvingAtATime) {
+  // Two halvings (the 3rd and 4th advances throw): dt/4 for the retried step and
+  // hold_steps = 1 more, then dt/2 for hold_steps = 1 step, then dt.
+  fluid::Particles P;
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 6; ++i) P.push_back(i * kH, 0.01 + j * kH, 1.0, -kSpeed);
+  std::vector<std::unique_ptr<structure::Target>> targets;
+  targets.push_back(std::make_unique<FlakyWall>(3));
+  auto* flaky = static_cast<FlakyWall*>(targets[0].get());
+  flaky->fail_also_ = 4;
+  CouplingDef def;
+  def.dt = kDt;
+  def.end_time = 1.0;
+  def.hold_steps = 1;
+  Simulation sim(def, fluid::FluidSolver(water(), P), std::move(targets));
+  sim.initialize();
+  std::vector<double> dts;
+  for (int s = 0; s < 7; ++s) dts.push_back(sim.advance().dt);
+  EXPECT_EQ(dts, (std::vector<double>{kDt, kDt, 0.25 * kDt, 0.25 * kDt, 0.5 * kDt, kDt, kDt}));
 }
 
 }  // namespace
