@@ -6,9 +6,13 @@
 //             onto a plate that spans them, warmed up 10 steps into contact.
 //
 // Each case runs with both linear solvers, UMFPACK and FGMRES (`--benchmark_filter=fgmres` picks
-// one). Warm-up runs once per case and solver, outside the timed loop. After the benchmarks, main
-// prints for each solver the per-Picard-iteration cost of the jet and the growth exponent of the
-// step time from the 10k to the 100k block, beside their targets.
+// one). Warm-up runs once per case (with UMFPACK), outside the timed loop. Steps are taken with
+// coupling::Simulation's time-step controller (retries at dt/2, the reduced dt held for
+// `--hold_steps=N` accepted steps, 4 by default as time.hold_steps), its state carried from the
+// warm-up into the timed steps. A held step covers less simulated time, so besides the wall time
+// per accepted step the bench gives the wall time per nominal dt of simulated time. After the
+// benchmarks, main prints for each solver the per-Picard-iteration cost of the jet and the growth
+// exponents from the 10k to the 100k block, beside their targets.
 
 #include <benchmark/benchmark.h>
 
@@ -99,50 +103,75 @@ Case block(int n) {
 /// Measured per-step wall time and particle count of each case, for the summary in main.
 struct Measured {
   double particles = 0.0, step_s = 0.0, picard_ms = 0.0;
+  double nominal_step_s = 0.0;  // wall time per nominal dt of simulated time
+  double picard_per_step = 0.0;
 };
 std::map<std::string, Measured> g_measured;
 
-/// One step as coupling::Simulation takes it: a step that throws NumericalError leaves the state
-/// unchanged, and is retried with dt halved, up to 4 times (cases/jet_plate.toml max_retries).
-StepStats advance(FluidSolver& solver, const Case& c, int& retries) {
-  double dt = c.dt;
-  for (int attempt = 0;; ++attempt, dt *= 0.5) {
-    try {
-      return solver.step(dt, c.walls);
-    } catch (const gannet::NumericalError&) {
-      if (attempt == 4) throw;
-      ++retries;
+/// Accepted steps at a reduced dt before it doubles back (time.hold_steps; `--hold_steps=N`).
+int g_hold_steps = 4;
+
+/// The time-step controller of coupling::Simulation::advance: a step that throws NumericalError
+/// leaves the state unchanged, and is retried with dt halved, up to 4 times (max_retries); the
+/// dt that worked is kept for g_hold_steps accepted steps, then doubles, back up to the nominal.
+struct Controller {
+  double nominal = 0.0, dt_try = 0.0;  // s
+  int hold = 0;
+
+  /// One accepted step; adds its halvings to `retries` and its dt, s, to `simulated`.
+  StepStats advance(FluidSolver& solver, const WallNodes& walls, int& retries, double& simulated) {
+    double dt = dt_try;
+    for (int attempt = 0;; ++attempt, dt *= 0.5) {
+      try {
+        const StepStats s = solver.step(dt, walls);
+        simulated += dt;
+        if (attempt > 0) {
+          dt_try = dt, hold = g_hold_steps;
+        } else if (hold > 0) {
+          --hold;
+        }
+        if (hold == 0 && dt_try < nominal) dt_try = std::min(nominal, 2.0 * dt_try), hold = g_hold_steps;
+        return s;
+      } catch (const gannet::NumericalError&) {
+        if (attempt == 4) throw;
+        ++retries;
+      }
     }
   }
-}
+};
 
 void BM_FluidStep(benchmark::State& state, const std::string& name, Case (*make)(),
                   LinearSolverKind kind) {
   // Warm up once per case, with UMFPACK, outside the timed loop: both solvers then start from the
   // same state and solve the same systems (the two runs' trajectories would drift apart).
-  static std::map<std::string, FluidSolver::State> warm;
+  static std::map<std::string, std::pair<FluidSolver::State, Controller>> warm;
   const std::string case_name = name.substr(0, name.find('/'));
   Case c = make();
   FluidDef timed_def = c.def;
   timed_def.linear_solver = kind;
   FluidSolver solver(timed_def, c.particles);
   int k = 0, retries = 0;
+  double simulated = 0.0;  // s
+  Controller controller{c.dt, c.dt};
   try {
     auto it = warm.find(case_name);
     if (it == warm.end()) {
       c.def.linear_solver = LinearSolverKind::umfpack;
       FluidSolver warmer(c.def, c.particles);
       warmer.initialize(c.walls);
-      for (; k < c.warmup; ++k) advance(warmer, c, retries);
-      it = warm.emplace(case_name, warmer.save_state()).first;
+      Controller warm_controller{c.dt, c.dt};
+      for (; k < c.warmup; ++k) warm_controller.advance(warmer, c.walls, retries, simulated);
+      it = warm.emplace(case_name, std::make_pair(warmer.save_state(), warm_controller)).first;
     }
-    solver.restore_state(it->second);
+    solver.restore_state(it->second.first);
+    controller = it->second.second;
   } catch (const gannet::NumericalError& e) {
     state.SkipWithError(("warm-up step " + std::to_string(k + 1) + " failed: " + e.what()).c_str());
     return;
   }
   const int warmup_retries = retries;
   retries = 0;
+  simulated = 0.0;
 
   // Sums over the timed steps: wall time and its parts, s; Picard iterations; particles; dofs.
   double wall = 0, remesh = 0, assemble = 0, solve = 0, move = 0;  // s
@@ -151,7 +180,7 @@ void BM_FluidStep(benchmark::State& state, const std::string& name, Case (*make)
     StepStats s;
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      s = advance(solver, c, retries);
+      s = controller.advance(solver, c.walls, retries, simulated);
     } catch (const gannet::NumericalError& e) {
       state.SkipWithError((std::string("step failed: ") + e.what()).c_str());
       break;
@@ -168,6 +197,10 @@ void BM_FluidStep(benchmark::State& state, const std::string& name, Case (*make)
   using benchmark::Counter;
   const auto avg = [](double v) { return Counter(v, Counter::kAvgIterations); };
   state.counters["step_ms"] = avg(1e3 * wall);  // wall time of a step, failed attempts included
+  // Wall time per nominal dt of simulated time: a step held at dt/2 counts as half a step.
+  const double nominal_steps = simulated / c.dt;
+  state.counters["nominal_step_ms"] = 1e3 * wall / nominal_steps;
+  state.counters["dt_ratio"] = avg(simulated / c.dt);  // mean dt over the nominal
   state.counters["remesh_ms"] = avg(1e3 * remesh);
   state.counters["assemble_ms"] = avg(1e3 * assemble);
   state.counters["solve_ms"] = avg(1e3 * solve);
@@ -182,7 +215,8 @@ void BM_FluidStep(benchmark::State& state, const std::string& name, Case (*make)
   state.counters["warmup_retries"] = warmup_retries;
 
   const double n = static_cast<double>(state.iterations());
-  g_measured[name] = {particles / n, wall / n, 1e3 * (assemble + solve) / picard};
+  g_measured[name] = {particles / n, wall / n, 1e3 * (assemble + solve) / picard, wall / nominal_steps,
+                      picard / n};
 }
 
 Case block10k() { return block(100); }
@@ -190,19 +224,22 @@ Case block100k() { return block(316); }
 
 /// Registers every case with each solver, as "<case>/<solver>".
 void register_cases() {
+  // Timed steps per case, UMFPACK and FGMRES. The blocks' retries come in bursts at the impact
+  // corners, so a few steps say little about their mean: FGMRES, the default, is timed over
+  // more (UMFPACK's 100k step costs about 20 s, and its row is for comparison only).
   struct Entry {
     const char* name;
     Case (*make)();
-    int steps;
+    int umfpack_steps, fgmres_steps;
   };
-  const Entry cases[] = {{"jet", jet, 20}, {"block10k", block10k, 5}, {"block100k", block100k, 3}};
+  const Entry cases[] = {{"jet", jet, 20, 20}, {"block10k", block10k, 10, 10}, {"block100k", block100k, 3, 8}};
   const std::pair<const char*, LinearSolverKind> solvers[] = {{"umfpack", LinearSolverKind::umfpack},
                                                               {"fgmres", LinearSolverKind::fgmres}};
   for (const Entry& c : cases)
     for (const auto& [solver, kind] : solvers) {
       const std::string name = std::string(c.name) + "/" + solver;
       benchmark::RegisterBenchmark(("BM_FluidStep/" + name).c_str(), BM_FluidStep, name, c.make, kind)
-          ->Iterations(c.steps)
+          ->Iterations(kind == LinearSolverKind::umfpack ? c.umfpack_steps : c.fgmres_steps)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }
@@ -211,13 +248,24 @@ void register_cases() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Our one flag, taken out before Google Benchmark reads the rest.
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--hold_steps=", 0) == 0) {
+      g_hold_steps = std::stoi(a.substr(13));
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
   register_cases();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
 
-  std::printf("\nTargets (step time: wall time of FluidSolver::step, retries included):\n");
+  std::printf("\nTargets (step time: wall time of FluidSolver::step, failed attempts included):\n");
   for (const char* solver : {"umfpack", "fgmres"}) {
     const auto measured = [&](const char* c) { return g_measured.find(std::string(c) + "/" + solver); };
     if (auto it = measured("jet"); it != g_measured.end())
@@ -226,13 +274,21 @@ int main(int argc, char** argv) {
                   it->second.picard_ms <= kTargetPicardMs ? "met" : "NOT met");
     const auto a = measured("block10k"), b = measured("block100k");
     if (a != g_measured.end() && b != g_measured.end()) {
-      const double exponent = std::log(b->second.step_s / a->second.step_s) /
-                              std::log(b->second.particles / a->second.particles);
+      const double ratio = b->second.particles / a->second.particles;
+      const auto growth = [&](double big, double small) { return std::log(big / small) / std::log(ratio); };
+      const double per_nominal = growth(b->second.nominal_step_s, a->second.nominal_step_s);
       std::printf(
-          "  %s, growth 10k -> 100k: %.3f s / %.3f s per step over %.0f / %.0f particles: "
-          "N^%.2f (target <= N^%.1f): %s\n",
-          solver, b->second.step_s, a->second.step_s, b->second.particles, a->second.particles,
-          exponent, kTargetExponent, exponent <= kTargetExponent ? "met" : "NOT met");
+          "  %s, growth 10k -> 100k over %.0f / %.0f particles, hold_steps = %d:\n"
+          "    per nominal step (wall time per dt of simulated time): %.3f s / %.3f s: N^%.2f "
+          "(target <= N^%.1f): %s\n"
+          "    per accepted step: %.3f s / %.3f s: N^%.2f; per Picard iteration: %.0f / %.1f ms: "
+          "N^%.2f; Picard iterations per step %.2f / %.2f\n",
+          solver, b->second.particles, a->second.particles, g_hold_steps, b->second.nominal_step_s,
+          a->second.nominal_step_s, per_nominal, kTargetExponent,
+          per_nominal <= kTargetExponent ? "met" : "NOT met", b->second.step_s, a->second.step_s,
+          growth(b->second.step_s, a->second.step_s), b->second.picard_ms, a->second.picard_ms,
+          growth(b->second.picard_ms, a->second.picard_ms), b->second.picard_per_step,
+          a->second.picard_per_step);
     }
   }
   return 0;
