@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -761,8 +762,8 @@ class Studies {
   /// Bookkeeping of every run: it completes, its area, its momentum, and the energy plot.
   void bookkeeping() {
     std::string csv = fmt::format(
-        "# gannet validate: area and kinetic energy of every run against (t - t0)/T\n"
-        "# area_tolerance = {}\nrun,t_over_T,area_over_A0,ke_over_ke0\n",
+        "# gannet validate: area against the fluid in the domain, 1 + (A - V)/A0, and kinetic energy of every run against (t - t0)/T\n"
+        "# area_tolerance = {}\nrun,t_over_T,area_in_domain,ke_over_ke0\n",
         kAreaTolerance);
     for (Run& r : plan_.runs) {
       const std::string log = fs::relative(r.log, out_).string();
@@ -776,12 +777,15 @@ class Studies {
       const auto& area = h.column("area");
       const auto& ke = h.column("kinetic_energy");
       const double t0 = r.t0.value_or(0.0), T = r.duration();
-      for (std::size_t k = 0; k < t.size(); ++k)
-        csv += fmt::format("{},{},{},{}\n", r.name, (t[k] - t0) / T, area[k] / area[0],
-                           ke[0] != 0.0 ? ke[k] / ke[0] : 0.0);
       // Against the fluid still in the domain: the dam break's water runs off the end of its
-      // floor and out of the domain box, which takes it out of the reference volume too.
+      // floor and out of the domain box, which takes it out of the reference volume too. The
+      // plot shows what is checked: 1 + (A(t) - V(t))/A(0).
       const bool in_domain = h.has("reference_volume");
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        const double held = in_domain ? h.column("reference_volume")[k] : area[0];
+        csv += fmt::format("{},{},{},{}\n", r.name, (t[k] - t0) / T, 1.0 + (area[k] - held) / area[0],
+                           ke[0] != 0.0 ? ke[k] / ke[0] : std::numeric_limits<double>::quiet_NaN());
+      }
       const double drift = in_domain ? max_relative_drift(area, h.column("reference_volume")) : max_relative_drift(area);
       const double left = in_domain ? 1.0 - h.column("reference_volume").back() / area[0] : 0.0;
       res_.checks.push_back(checked("bookkeeping", fmt::format("area drift, {}", r.name),
@@ -797,8 +801,10 @@ class Studies {
         {{"bookkeeping",
           "bookkeeping.png",
           {"bookkeeping.csv"},
-          "The fluid area and the kinetic energy of every run over their initial values, against "
-          "(t − t0)/T; the band is the ±1% area tolerance.",
+          "The fluid area against the fluid still in the domain, 1 + (A(t) − V(t))/A(0) (V is "
+          "A(0) until fluid leaves the domain box), and the kinetic energy over its initial "
+          "value, against (t − t0)/T (not drawn for a run that starts at rest, the dam break); "
+          "the band is the ±1% area tolerance.",
           {}},
          "bookkeeping.py"});
   }

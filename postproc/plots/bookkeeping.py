@@ -16,16 +16,18 @@ ax_a.axhspan(100 * (1 - tol), 100 * (1 + tol), color="tab:green", alpha=0.12,
              label=f"±{100 * tol:g}% tolerance")
 for (name, mask), color in zip(runs, colors):
     ls = "--" if name.startswith("bird") else "-"
-    ax_a.plot(tau[mask], 100 * c["area_over_A0"][mask], color=color, ls=ls, lw=1.1, label=name)
+    ax_a.plot(tau[mask], 100 * c["area_in_domain"][mask], color=color, ls=ls, lw=1.1, label=name)
     ax_k.plot(tau[mask], 100 * c["ke_over_ke0"][mask], color=color, ls=ls, lw=1.1, label=name)
 for ax in (ax_a, ax_k):
     ax.set_xlim(tau.min() if len(tau) else 0.0, tau.max() if len(tau) else 1.2)
     ax.set_xlabel("(t − t0) / T")
-area = 100 * c["area_over_A0"]
+area = 100 * c["area_in_domain"]
 ax_a.set_ylim(min(100 * (1 - 2 * tol), area.min() - 0.5), max(100 * (1 + 2 * tol), area.max() + 0.5))
-ax_a.set_ylabel("fluid area / initial area (%)")
+ax_a.set_ylabel("area against the fluid in the domain (%)")
 ax_a.set_title("Fluid area (mass)")
-ax_k.set_ylim(0, max(105.0, 100 * float(c["ke_over_ke0"].max()) + 5) if len(tau) else 105.0)
+ke = c["ke_over_ke0"]
+ke_top = float(np.nanmax(ke)) if np.isfinite(ke).any() else 0.0  # nan: a run that starts at rest
+ax_k.set_ylim(0, max(105.0, 100 * ke_top + 5))
 ax_k.set_ylabel("kinetic energy / initial (%)")
 ax_k.set_title("Kinetic energy")
 handles, labels = ax_a.get_legend_handles_labels()
