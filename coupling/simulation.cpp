@@ -219,8 +219,17 @@ StepReport Simulation::step_implicit(double dt) {
 }
 
 StepReport Simulation::advance() {
-  const double dt_nominal = std::min(def_.dt, def_.end_time - time_ + 1e-15 * def_.end_time);
-  double dt = std::min(dt_try_, dt_nominal);
+  // The step ends the run when what is left fits in it; when what is left is between one and
+  // one and a half steps, the last two steps share it. So no step is a sliver of the end: the
+  // PSPG terms carry tau/dt (1.5 at dt = h/(3U)), and a step of a hundredth of dt made the
+  // flat bird's last centre pressure -315 P_s.
+  const double remaining = def_.end_time - time_;
+  double dt = std::min(dt_try_, def_.dt);
+  if (remaining <= dt * (1.0 + 1e-12)) {
+    dt = remaining + 1e-15 * def_.end_time;
+  } else if (remaining < 1.5 * dt) {
+    dt = 0.5 * remaining;
+  }
   std::vector<std::string> failures;
   for (int attempt = 0; attempt <= def_.max_retries; ++attempt, dt *= 0.5) {
     checkpoint_ = fluid_.save_state();

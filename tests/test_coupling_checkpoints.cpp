@@ -241,5 +241,28 @@ TEST(CouplingCheckpoints, AStepRetriedTwiceGrowsBackOneHalvingAtATime) {
   EXPECT_EQ(dts, (std::vector<double>{kDt, kDt, 0.25 * kDt, 0.25 * kDt, 0.5 * kDt, kDt, kDt}));
 }
 
+TEST(CouplingCheckpoints, TheLastStepsShareWhatIsLeftInsteadOfASliver) {
+  // End at 5.01 dt: four steps of dt, then the 1.01 dt left goes in two steps of 0.505 dt, not
+  // in one of dt and a sliver of 0.01 dt (tau/dt = 150 in the PSPG terms). The run ends on the
+  // end time.
+  fluid::Particles P;
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 6; ++i) P.push_back(i * kH, 0.01 + j * kH, 1.0, -kSpeed);
+  std::vector<std::unique_ptr<structure::Target>> targets;
+  targets.push_back(std::make_unique<FlakyWall>(0));
+  CouplingDef def;
+  def.dt = kDt;
+  def.end_time = 5.01 * kDt;
+  Simulation sim(def, fluid::FluidSolver(water(), P), std::move(targets));
+  sim.initialize();
+  std::vector<double> dts;
+  while (sim.is_ongoing()) dts.push_back(sim.advance().dt);
+  ASSERT_EQ(dts.size(), 6u);
+  for (int s = 0; s < 4; ++s) EXPECT_EQ(dts[s], kDt);
+  EXPECT_NEAR(dts[4], 0.505 * kDt, 1e-12 * kDt);
+  EXPECT_NEAR(dts[5], 0.505 * kDt, 1e-12 * kDt);
+  EXPECT_NEAR(sim.time(), def.end_time, 1e-12 * def.end_time);
+}
+
 }  // namespace
 }  // namespace gannet::coupling
