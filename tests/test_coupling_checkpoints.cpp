@@ -139,6 +139,14 @@ class FlakyWall final : public structure::Target {
   int calls_ = 0;
 };
 
+/// A 6 x 6 block of particles far above the flaky wall, moving at (1, -kSpeed) m/s.
+fluid::Particles free_block() {
+  fluid::Particles P;
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 6; ++i) P.push_back(i * kH, 0.01 + j * kH, 1.0, -kSpeed);
+  return P;
+}
+
 /// The fluid stepped by hand with the given time steps, s, beside the flaky wall at rest.
 fluid::FluidSolver stepped_by_hand(const fluid::Particles& P, std::initializer_list<double> dts) {
   fluid::FluidSolver reference(water(), P);
@@ -159,9 +167,7 @@ TEST(CouplingCheckpoints, AFailureAfterTheFluidStepIsRetriedFromBothCheckpoints)
   // and the target's; dt/2 is then kept for hold_steps = 2 accepted steps, and step 6 grows
   // back to dt: the particles equal the fluid stepped by hand with dt, dt, dt/2, dt/2, dt/2,
   // dt, dt, bit for bit, in every scheme.
-  fluid::Particles P;
-  for (int j = 0; j < 6; ++j)
-    for (int i = 0; i < 6; ++i) P.push_back(i * kH, 0.01 + j * kH, 1.0, -kSpeed);
+  const fluid::Particles P = free_block();
   const fluid::FluidSolver reference =
       stepped_by_hand(P, {kDt, kDt, 0.5 * kDt, 0.5 * kDt, 0.5 * kDt, kDt, kDt});
   for (Scheme scheme :
@@ -199,9 +205,7 @@ TEST(CouplingCheckpoints, AFailureAfterTheFluidStepIsRetriedFromBothCheckpoints)
 
 TEST(CouplingCheckpoints, WithoutAHoldTheStepAfterARetryGrowsBackAtOnce) {
   // hold_steps = 0: the rule before the hold, dt doubles on the step after the retried one.
-  fluid::Particles P;
-  for (int j = 0; j < 6; ++j)
-    for (int i = 0; i < 6; ++i) P.push_back(i * kH, 0.01 + j * kH, 1.0, -kSpeed);
+  const fluid::Particles P = free_block();
   const fluid::FluidSolver reference = stepped_by_hand(P, {kDt, kDt, 0.5 * kDt, kDt, kDt});
   std::vector<std::unique_ptr<structure::Target>> targets;
   targets.push_back(std::make_unique<FlakyWall>(3));
@@ -223,9 +227,7 @@ TEST(CouplingCheckpoints, WithoutAHoldTheStepAfterARetryGrowsBackAtOnce) {
 TEST(CouplingCheckpoints, AStepRetriedTwiceGrowsBackOneHalvingAtATime) {
   // Two halvings (the 3rd and 4th advances throw): dt/4 for the retried step and
   // hold_steps = 1 more, then dt/2 for hold_steps = 1 step, then dt.
-  fluid::Particles P;
-  for (int j = 0; j < 6; ++j)
-    for (int i = 0; i < 6; ++i) P.push_back(i * kH, 0.01 + j * kH, 1.0, -kSpeed);
+  const fluid::Particles P = free_block();
   std::vector<std::unique_ptr<structure::Target>> targets;
   targets.push_back(std::make_unique<FlakyWall>(3));
   auto* flaky = static_cast<FlakyWall*>(targets[0].get());
@@ -245,9 +247,7 @@ TEST(CouplingCheckpoints, TheLastStepsShareWhatIsLeftInsteadOfASliver) {
   // End at 5.01 dt: four steps of dt, then the 1.01 dt left goes in two steps of 0.505 dt, not
   // in one of dt and a sliver of 0.01 dt (tau/dt = 150 in the PSPG terms). The run ends on the
   // end time.
-  fluid::Particles P;
-  for (int j = 0; j < 6; ++j)
-    for (int i = 0; i < 6; ++i) P.push_back(i * kH, 0.01 + j * kH, 1.0, -kSpeed);
+  const fluid::Particles P = free_block();
   std::vector<std::unique_ptr<structure::Target>> targets;
   targets.push_back(std::make_unique<FlakyWall>(0));
   CouplingDef def;
