@@ -4,13 +4,13 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -780,14 +780,15 @@ class Studies {
       // Against the fluid still in the domain: the dam break's water runs off the end of its
       // floor and out of the domain box, which takes it out of the reference volume too. The
       // plot shows what is checked: 1 + (A(t) - V(t))/A(0).
-      const bool in_domain = h.has("reference_volume");
-      for (std::size_t k = 0; k < t.size(); ++k) {
-        const double held = in_domain ? h.column("reference_volume")[k] : area[0];
-        csv += fmt::format("{},{},{},{}\n", r.name, (t[k] - t0) / T, 1.0 + (area[k] - held) / area[0],
+      // A history without the column (older than 1a9b766) holds A(0) throughout.
+      const std::vector<double> held = h.has("reference_volume")
+                                           ? h.column("reference_volume")
+                                           : std::vector<double>(area.size(), area[0]);
+      for (std::size_t k = 0; k < t.size(); ++k)
+        csv += fmt::format("{},{},{},{}\n", r.name, (t[k] - t0) / T, 1.0 + (area[k] - held[k]) / area[0],
                            ke[0] != 0.0 ? ke[k] / ke[0] : std::numeric_limits<double>::quiet_NaN());
-      }
-      const double drift = in_domain ? max_relative_drift(area, h.column("reference_volume")) : max_relative_drift(area);
-      const double left = in_domain ? 1.0 - h.column("reference_volume").back() / area[0] : 0.0;
+      const double drift = max_relative_drift(area, held);
+      const double left = 1.0 - held.back() / area[0];  // the fluid that left the domain box
       res_.checks.push_back(checked("bookkeeping", fmt::format("area drift, {}", r.name),
                                     fmt::format("initial area {:.6g} mm²", area[0] * 1e6),
                                     signed_percent(drift) + " (largest)" +

@@ -180,15 +180,6 @@ double rms_difference(std::span<const double> ta, std::span<const double> ya, do
   return std::sqrt(sum * ds / duration);
 }
 
-double max_relative_drift(std::span<const double> y) {
-  if (y.empty() || y[0] == 0.0)
-    throw std::invalid_argument("max_relative_drift: needs a non-zero first value");
-  double worst = 0.0;
-  for (double v : y)
-    if (std::abs(v - y[0]) > std::abs(worst)) worst = v - y[0];
-  return worst / std::abs(y[0]);
-}
-
 double max_relative_drift(std::span<const double> y, std::span<const double> reference) {
   if (y.empty() || y[0] == 0.0 || y.size() != reference.size())
     throw std::invalid_argument("max_relative_drift: needs a non-zero first value and a reference of the same size");

@@ -66,14 +66,10 @@ double rms_difference(std::span<const double> ta, std::span<const double> ya, do
                       std::span<const double> tb, std::span<const double> yb, double start_b,
                       double duration, std::size_t points = 4001);
 
-/// The largest relative drift from the first value, signed: (y[k] - y[0]) / |y[0]| for the k
-/// that maximises |y[k] - y[0]|. Throws std::invalid_argument when y is empty or y[0] == 0.
-double max_relative_drift(std::span<const double> y);
-
-/// The signed largest difference y[k] - reference[k], relative to y[0]: the drift of the fluid
-/// area from the fluid the particles stand for (history.csv `reference_volume`), which falls
-/// only when fluid leaves the domain box. Throws std::invalid_argument when the sizes differ
-/// or y[0] is 0.
+/// The largest relative drift from a reference, signed: (y[k] - reference[k]) / |y[0]| for the
+/// k that maximises |y[k] - reference[k]|. The fluid area's reference is the fluid the
+/// particles stand for (history.csv `reference_volume`): A(0) until fluid leaves the domain
+/// box. Throws std::invalid_argument when y is empty, y[0] is 0 or the sizes differ.
 double max_relative_drift(std::span<const double> y, std::span<const double> reference);
 
 /// The first time at or after `from` where y falls below `level`, interpolated linearly between

@@ -142,12 +142,12 @@ TEST(ValidateMetrics, RmsDifferenceOfKnownCurves) {
 }
 
 TEST(ValidateMetrics, AreaDriftIsTheLargestSignedDeviation) {
-  // 2000 mm² that grows by 1% and then loses 3%: drift -3%.
-  const std::vector<double> area{2.0e-3, 2.02e-3, 1.94e-3, 1.99e-3};
-  EXPECT_NEAR(max_relative_drift(area), -0.03, 1e-12);
+  // 2000 mm² that grows by 1% and then loses 3%, against its initial value: drift -3%.
+  const std::vector<double> area{2.0e-3, 2.02e-3, 1.94e-3, 1.99e-3}, initial(4, 2.0e-3);
+  EXPECT_NEAR(max_relative_drift(area, initial), -0.03, 1e-12);
   const std::vector<double> grows{2.0e-3, 2.062e-3, 2.01e-3};
-  EXPECT_NEAR(max_relative_drift(grows), 0.031, 1e-12);
-  EXPECT_THROW(max_relative_drift(std::vector<double>{}), std::invalid_argument);
+  EXPECT_NEAR(max_relative_drift(grows, std::vector<double>(3, 2.0e-3)), 0.031, 1e-12);
+  EXPECT_THROW(max_relative_drift(std::vector<double>{}, std::vector<double>{}), std::invalid_argument);
   // Against a reference that falls as fluid leaves the domain: 100 -> 90 with the area 100, 97,
   // 91, the drift is the area's 1 over the 90 left, relative to the initial 100.
   const std::vector<double> a{100.0, 97.0, 91.0}, v{100.0, 96.0, 90.0};
