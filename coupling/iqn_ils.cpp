@@ -71,8 +71,11 @@ struct IqnIls::Factors {
 IqnIls::Factors IqnIls::factor() {
   Factors f;
   auto& list = columns_->list;
-  for (auto it = list.begin(); it != list.end();) {
-    Vector u = it->v;
+  // Columns are dropped after the pass: erasing from a deque during it would move the columns
+  // whose W the factors already point at.
+  std::vector<char> keep(list.size(), 0);
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    Vector u = list[k].v;
     const double size = u.norm();
     Vector coef = Vector::Zero(static_cast<Eigen::Index>(f.q.size()) + 1);
     for (int pass = 0; pass < 2; ++pass)
@@ -83,16 +86,19 @@ IqnIls::Factors IqnIls::factor() {
       }
     const double rest = u.norm();
     if (!(rest >= def_.filter * size) || !std::isfinite(rest)) {
-      it = list.erase(it);
       ++dropped_;
       continue;
     }
     coef[static_cast<Eigen::Index>(f.q.size())] = rest;
     f.q.push_back(u / rest);
     f.r.push_back(std::move(coef));
-    f.w.push_back(&it->w);
-    ++it;
+    keep[k] = 1;
   }
+  std::deque<Columns::Column> kept;
+  for (std::size_t k = 0; k < list.size(); ++k)
+    if (keep[k]) kept.push_back(std::move(list[k]));
+  list.swap(kept);
+  for (const Columns::Column& c : list) f.w.push_back(&c.w);
   return f;
 }
 
