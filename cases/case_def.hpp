@@ -3,6 +3,7 @@
 // from TOML and validates every value once; the scenario builder turns it into a simulation.
 // "auto" values are std::nullopt until resolve_case() fills them in.
 
+#include <any>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,68 +31,21 @@ struct BodyDef {
   SourceLocation where;       ///< where the [[body]] table starts
 };
 
-/// A point that a moving target follows: history columns <target>.<name>.ux and .uy.
-struct MonitorDef {
-  std::string name;        ///< unique within its target, non-empty, without dots
-  Vec2 at{0.0, 0.0};       ///< the point at rest, m (a beam reads the axis point nearest to it)
-  SourceLocation where;    ///< where the [[target.monitor]] table starts
-};
-
-/// A target: what the fluid hits.
+/// A target: what the fluid hits. Its parameters are its type's own definition struct, read
+/// by the type's registration (cases/target_registry.hpp, cases/targets/).
 struct TargetDef {
-  std::string name;            ///< unique among targets; history columns <name>.<key>
-  /// "rigid_plate", "rigid_leading_edge" (fixed), "rigid_body" or "elastic_beam" (moving)
-  std::string type = "rigid_plate";
-  Vec2 start{0.0, 0.0};        ///< rigid_plate, elastic_beam: first end of the wall / axis, m
-  Vec2 end{0.0, 0.0};          ///< rigid_plate, elastic_beam: second end, m
-  /// rigid_leading_edge: the nose's B-spline control points, m (>= degree + 1 of them)
-  std::vector<Vec2> nose;
-  int degree = 2;              ///< rigid_leading_edge: the nose's B-spline degree (>= 1)
-  /// rigid_leading_edge: corners after the nose's last point, m; the outline runs nose end ->
-  /// these -> nose start
-  std::vector<Vec2> straight;
-  std::optional<double> node_spacing;  ///< wall node spacing, m; default: the fluid spacing h
+  std::string name;      ///< unique among targets; history columns <name>.<key>
+  std::string type;      ///< a registered type: "rigid_plate", "rigid_leading_edge", "rigid_body", ...
+  std::any def;          ///< the type's definition, e.g. structure::RigidPlateDef; see as()
+  SourceLocation where;  ///< where the [[target]] table starts
 
-  // rigid_body (structure/rigid_body.hpp). Keys that do not apply to its mount are errors.
-  std::string mount = "hinged";       ///< rigid_body: "hinged", "springs" or "free"
-  std::string shape = "rectangle";    ///< rigid_body: "rectangle" or "polygon"
-  Vec2 center{0.0, 0.0};              ///< rigid_body rectangle: its centre, m
-  Vec2 size{0.0, 0.0};                ///< rigid_body rectangle: {length, thickness}, m (> 0)
-  double angle = 0.0;                 ///< rigid_body rectangle: its length's direction from +x, rad
-  std::vector<Vec2> outline;          ///< rigid_body polygon: >= 3 corners, m
-  std::optional<double> density;      ///< rigid_body (or mass), elastic_beam: kg/m^3 (> 0)
-  std::optional<double> mass;         ///< rigid_body: kg/m (> 0), instead of density
-  std::optional<double> inertia;      ///< rigid_body: about the centre of mass, kg m^2/m (> 0)
-  std::optional<Vec2> hinge;          ///< rigid_body hinged: the ground pivot, m
-  double rotational_stiffness = 0.0;  ///< rigid_body hinged / springs: N m/rad per m (>= 0)
-  double rotational_damping = 0.0;    ///< rigid_body hinged / springs: N m s/rad per m (>= 0)
-  double kx = 0.0, ky = 0.0;          ///< rigid_body springs: stiffness, N/m per m (>= 0)
-  double cx = 0.0, cy = 0.0;          ///< rigid_body springs: damping, N s/m per m (>= 0)
-  bool lock_x = false, lock_y = false;  ///< rigid_body springs: no motion along x / y
-  std::optional<bool> lock_rotation;  ///< rigid_body springs: no rotation; default true
-  double initial_rotation = 0.0;          ///< rigid_body: rad, ccw, from rest
-  Vec2 initial_displacement{0.0, 0.0};    ///< rigid_body springs, free: of the centre of mass, m
-  Vec2 initial_velocity{0.0, 0.0};        ///< rigid_body springs, free: of the centre of mass, m/s
-  double initial_angular_velocity = 0.0;  ///< rigid_body: rad/s, ccw
-
-  // elastic_beam (structure/elastic_beam.hpp): start, end and density above, and
-  double thickness = 0.0;             ///< elastic_beam: m (> 0, below the length)
-  double youngs_modulus = 0.0;        ///< elastic_beam: E, Pa (> 0)
-  double poisson_ratio = 0.3;         ///< elastic_beam: nu, in (-1, 0.5)
-  bool plane_strain = false;          ///< elastic_beam: true: modulus E/(1 - nu^2), a wide plate
-  int elements = 20;                  ///< elastic_beam: beam elements along the axis (>= 1)
-  std::string start_condition = "clamped";  ///< elastic_beam: "clamped", "pinned" or "free"
-  std::string end_condition = "free";       ///< elastic_beam: "clamped", "pinned" or "free"
-  double rayleigh_alpha = 0.0;        ///< elastic_beam: mass-proportional damping, 1/s (>= 0)
-  double rayleigh_beta = 0.0;         ///< elastic_beam: stiffness-proportional damping, s (>= 0)
-
-  /// rigid_body, elastic_beam: body force per unit mass, m/s^2; default: the fluid's gravity
-  std::optional<Vec2> gravity;
-  std::vector<MonitorDef> monitors;   ///< rigid_body, elastic_beam: [[target.monitor]]
-  SourceLocation where;
-
+  /// The definition as its type's struct. @pre Def is the type's struct (else std::bad_any_cast).
+  template <class Def>
+  const Def& as() const {
+    return std::any_cast<const Def&>(def);
+  }
   /// Whether the target moves (so it needs a two-way coupling scheme).
-  bool moves() const { return type == "rigid_body" || type == "elastic_beam"; }
+  bool moves() const;
 };
 
 /// A probe on a target's wall.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cases/case_def.hpp"
+#include "structure/outline.hpp"
 
 namespace gannet::cases {
 
@@ -21,6 +22,10 @@ CaseDef read_case_string(const std::string& text, const std::string& source,
 /// Fills every "auto" value (dt, end, scaling velocity, domain box) and checks the geometry
 /// (a body overlapping a target, an empty body). Throws InputError. Idempotent.
 CaseDef resolve_case(CaseDef def);
+
+/// A target's wall at rest, as the case's geometry checks see it (a plate's segment, or the
+/// outline of the built target's wall). Throws std::invalid_argument for an unknown type.
+structure::Outline target_outline(const TargetDef& target);
 
 /// The case as TOML, every value explicit: what `case.resolved.toml` holds. Reading it back with
 /// read_case_string gives the same CaseDef.

@@ -6,9 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cases/target_registry.hpp"
 #include "fluid/mesh.hpp"
-#include "structure/rigid_leading_edge.hpp"
-#include "structure/rigid_plate.hpp"
 
 namespace gannet::cases {
 namespace {
@@ -224,89 +223,10 @@ double alpha_shape_area(const fluid::Particles& particles, double h) {
   return area;
 }
 
-structure::RigidLeadingEdgeDef leading_edge_def(const TargetDef& t, double h) {
-  structure::RigidLeadingEdgeDef e;
-  e.name = t.name;
-  e.nose_control_points = t.nose;
-  e.degree = t.degree;
-  e.straight_points = t.straight;
-  e.node_spacing = t.node_spacing.value_or(h);
-  return e;
-}
-
-structure::RigidBodyDef rigid_body_def(const TargetDef& t, double h, Vec2 g) {
-  structure::RigidBodyDef b;
-  b.name = t.name;
-  b.mount = t.mount;
-  b.shape = t.shape;
-  if (t.shape == "rectangle") {
-    b.center = t.center;
-    b.size = t.size;
-    b.angle = t.angle;
-  } else {
-    b.outline = t.outline;
-  }
-  b.density = t.density.value_or(0.0);
-  b.mass = t.mass;
-  b.inertia = t.inertia;
-  b.hinge = t.hinge;
-  b.rotational_stiffness = t.rotational_stiffness;
-  b.rotational_damping = t.rotational_damping;
-  b.kx = t.kx;
-  b.ky = t.ky;
-  b.cx = t.cx;
-  b.cy = t.cy;
-  b.lock_x = t.lock_x;
-  b.lock_y = t.lock_y;
-  b.lock_rotation = t.lock_rotation;
-  b.gravity = t.gravity.value_or(g);
-  b.node_spacing = t.node_spacing.value_or(h);
-  for (const MonitorDef& m : t.monitors) b.monitors.push_back({m.name, m.at});
-  b.initial_rotation = t.initial_rotation;
-  b.initial_displacement = t.initial_displacement;
-  b.initial_velocity = t.initial_velocity;
-  b.initial_angular_velocity = t.initial_angular_velocity;
-  return b;
-}
-
-structure::ElasticBeamDef elastic_beam_def(const TargetDef& t, double h, Vec2 g) {
-  structure::ElasticBeamDef b;
-  b.name = t.name;
-  b.start = t.start;
-  b.end = t.end;
-  b.thickness = t.thickness;
-  b.density = t.density.value_or(0.0);
-  b.youngs_modulus = t.youngs_modulus;
-  b.poisson_ratio = t.poisson_ratio;
-  b.plane_strain = t.plane_strain;
-  b.elements = t.elements;
-  const auto start = structure::beam_end_from_string(t.start_condition);
-  const auto end = structure::beam_end_from_string(t.end_condition);
-  if (!start || !end)
-    throw std::invalid_argument("elastic_beam_def: unknown end condition for " + t.name);
-  b.start_condition = *start;
-  b.end_condition = *end;
-  b.rayleigh_alpha = t.rayleigh_alpha;
-  b.rayleigh_beta = t.rayleigh_beta;
-  b.node_spacing = t.node_spacing.value_or(h);
-  b.gravity = t.gravity.value_or(g);
-  for (const MonitorDef& m : t.monitors) b.monitors.push_back({m.name, m.at});
-  return b;
-}
-
-std::unique_ptr<structure::Target> build_target(const TargetDef& t, double h, Vec2 g) {
-  if (t.type == "rigid_leading_edge")
-    return std::make_unique<structure::RigidLeadingEdge>(leading_edge_def(t, h));
-  if (t.type == "rigid_body") return std::make_unique<structure::RigidBody>(rigid_body_def(t, h, g));
-  if (t.type == "elastic_beam")
-    return std::make_unique<structure::ElasticBeam>(elastic_beam_def(t, h, g));
-  if (t.type != "rigid_plate") throw std::invalid_argument("build_target: unknown target " + t.type);
-  structure::RigidPlateDef plate;
-  plate.name = t.name;
-  plate.start = t.start;
-  plate.end = t.end;
-  plate.node_spacing = t.node_spacing.value_or(h);
-  return std::make_unique<structure::RigidPlate>(plate);
+std::unique_ptr<structure::Target> build_target(const TargetDef& t) {
+  const RegisteredTarget* type = find_target_type(t.type);
+  if (type == nullptr) throw std::invalid_argument("build_target: unknown target type " + t.type);
+  return type->build(t.def);
 }
 
 std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
@@ -317,7 +237,7 @@ std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
     for (std::size_t i = 0; i < P.size(); ++i) particles.push_back(P.x[i], P.y[i], P.vx[i], P.vy[i]);
   }
   std::vector<std::unique_ptr<structure::Target>> targets;
-  for (const auto& t : def.targets) targets.push_back(build_target(t, h, def.fluid.gravity));
+  for (const auto& t : def.targets) targets.push_back(build_target(t));
   coupling::CouplingDef coupling;
   const auto scheme = coupling::scheme_from_name(def.coupling.scheme);
   if (!scheme)

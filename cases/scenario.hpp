@@ -8,9 +8,7 @@
 #include "common/vec2.hpp"
 #include "coupling/simulation.hpp"
 #include "fluid/particles.hpp"
-#include "structure/elastic_beam.hpp"
-#include "structure/rigid_body.hpp"
-#include "structure/rigid_leading_edge.hpp"
+#include "structure/target.hpp"
 
 namespace gannet::cases {
 
@@ -39,20 +37,9 @@ double body_segment_distance(const BodyDef& body, Vec2 a, Vec2 b);
 /// Whether p lies in the body's shape grown by tol, m.
 bool body_contains(const BodyDef& body, Vec2 p, double tol = 0.0);
 
-/// The structure's definition of a rigid_leading_edge target; h is the fluid spacing, m, the
-/// default node spacing.
-structure::RigidLeadingEdgeDef leading_edge_def(const TargetDef& t, double h);
-
-/// The structure's definition of a rigid_body target; h is the fluid spacing, m (the default
-/// node spacing), and g the fluid's gravity, m/s^2 (the default gravity).
-structure::RigidBodyDef rigid_body_def(const TargetDef& t, double h, Vec2 g);
-
-/// The structure's definition of an elastic_beam target; h and g as for rigid_body_def.
-structure::ElasticBeamDef elastic_beam_def(const TargetDef& t, double h, Vec2 g);
-
-/// Builds the target of a TargetDef (any type); h and g as for rigid_body_def. Throws
-/// std::invalid_argument for an unknown type or what the target's own checks reject.
-std::unique_ptr<structure::Target> build_target(const TargetDef& t, double h, Vec2 g);
+/// Builds the target of a TargetDef by its registered type. Throws std::invalid_argument for an
+/// unknown type or a definition its type's check() rejects.
+std::unique_ptr<structure::Target> build_target(const TargetDef& t);
 
 /// Builds the simulation of a resolved case. @pre def was resolved by resolve_case().
 std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def);

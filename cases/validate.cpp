@@ -208,8 +208,10 @@ class Plan {
 double gap_of(const CaseDef& def) {
   double gap = std::numeric_limits<double>::infinity();
   for (const TargetDef& t : def.targets)
-    if (t.type == "rigid_plate")
-      gap = std::min(gap, body_segment_distance(def.bodies.front(), t.start, t.end));
+    if (t.type == "rigid_plate") {
+      const structure::Outline plate = target_outline(t);
+      gap = std::min(gap, body_segment_distance(def.bodies.front(), plate.a(0), plate.b(0)));
+    }
   return std::isfinite(gap) ? gap : 0.0;
 }
 

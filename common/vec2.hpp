@@ -16,14 +16,17 @@ inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
 
-/// Distance from point p to the segment [a, b], in the unit of the arguments.
-inline double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+/// The point of the segment [a, b] nearest to p, in the unit of the arguments (a when a == b).
+inline Vec2 nearest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
   const Vec2 ab = b - a;
   const double len2 = dot(ab, ab);
   double s = len2 > 0.0 ? dot(p - a, ab) / len2 : 0.0;
   s = s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);
-  return norm(p - (a + s * ab));
+  return a + s * ab;
 }
+
+/// Distance from point p to the segment [a, b], in the unit of the arguments.
+inline double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) { return norm(p - nearest_on_segment(p, a, b)); }
 
 /// An axis-aligned box, m.
 struct Box {

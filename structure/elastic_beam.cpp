@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "structure/outline.hpp"
 
 namespace gannet::structure {
 namespace be = beam_element;
@@ -21,13 +22,6 @@ constexpr std::size_t kDofs = 3;  // u, w, theta per node
 
 bool finite(Vec2 v) {
   return std::isfinite(v.x) && std::isfinite(v.y);
-}
-
-Vec2 nearest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double len2 = dot(ab, ab);
-  const double s = len2 > 0.0 ? std::clamp(dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return a + s * ab;
 }
 
 }  // namespace
@@ -53,63 +47,63 @@ std::optional<BeamEnd> beam_end_from_string(std::string_view text) {
 // ---------------------------------------------------------------------------------------------
 // Setup
 
-void ElasticBeam::validate(const ElasticBeamDef& d) const {
-  const std::string who = "ElasticBeam '" + d.name + "': ";
-  auto bad = [&](const std::string& what) { throw std::invalid_argument(who + what); };
-  if (d.name.empty()) throw std::invalid_argument("ElasticBeam: name must be non-empty");
-  if (!finite(d.start))
-    bad(fmt::format("start must be finite, not [{}, {}] m", d.start.x, d.start.y));
-  if (!finite(d.end)) bad(fmt::format("end must be finite, not [{}, {}] m", d.end.x, d.end.y));
+std::optional<DefProblem> check(const ElasticBeamDef& d) {
+  auto bad = [](std::string field, std::string problem, std::string fix) {
+    return DefProblem{std::move(field), std::move(problem), std::move(fix)};
+  };
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  auto nonnegative = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  if (d.name.empty()) return bad("name", "must be non-empty", "Give the beam a name");
+  if (!finite(d.start)) return bad("start", fmt::format("must be finite, not [{}, {}] m", d.start.x, d.start.y), "Give start in m");
+  if (!finite(d.end)) return bad("end", fmt::format("must be finite, not [{}, {}] m", d.end.x, d.end.y), "Give end in m");
   const double len = norm(d.end - d.start);
-  if (!(len > 0.0)) bad("end must differ from start (the beam needs a length > 0 m)");
-  if (!(d.thickness > 0.0) || !std::isfinite(d.thickness))
-    bad(fmt::format("thickness must be a finite number > 0 m, not {}", d.thickness));
+  if (!(len > 0.0)) return bad("end", "is the same point as start", "Give the beam two distinct ends");
+  if (!positive(d.thickness))
+    return bad("thickness", fmt::format("must be a finite number > 0 m, not {}", d.thickness),
+               "Give the beam's thickness, normal to start -> end, e.g. thickness = 0.00635");
   if (!(d.thickness < len))
-    bad(fmt::format("thickness {} m must be below the beam's length {} m", d.thickness, len));
-  if (!(d.density > 0.0) || !std::isfinite(d.density))
-    bad(fmt::format("density must be a finite number > 0 kg/m^3, not {}", d.density));
-  if (!(d.youngs_modulus > 0.0) || !std::isfinite(d.youngs_modulus))
-    bad(fmt::format("youngs_modulus must be a finite number > 0 Pa, not {}", d.youngs_modulus));
+    return bad("thickness", fmt::format("must be below the beam's length {} m (start to end), not {}", len, d.thickness),
+               "Give the beam's thickness, normal to start -> end, e.g. thickness = 0.00635");
+  if (!positive(d.density))
+    return bad("density", fmt::format("must be a finite number > 0 kg/m^3, not {}", d.density), "Set e.g. density = 2700.0");
+  if (!positive(d.youngs_modulus))
+    return bad("youngs_modulus", fmt::format("must be a finite number > 0 Pa, not {}", d.youngs_modulus),
+               "Set e.g. youngs_modulus = 69.0e9");
   if (!(d.poisson_ratio > -1.0 && d.poisson_ratio < 0.5))
-    bad(fmt::format("poisson_ratio must be in (-1, 0.5), not {}", d.poisson_ratio));
-  if (d.elements < 1) bad(fmt::format("elements must be >= 1, not {}", d.elements));
-  if (d.elements == 1 && d.start_condition == BeamEnd::clamped &&
-      d.end_condition == BeamEnd::clamped)
-    bad("elements must be >= 2 for a beam clamped at both ends (one element has no free dof)");
-  if (!(d.rayleigh_alpha >= 0.0) || !std::isfinite(d.rayleigh_alpha))
-    bad(fmt::format("rayleigh_alpha must be a finite number >= 0 1/s, not {}", d.rayleigh_alpha));
-  if (!(d.rayleigh_beta >= 0.0) || !std::isfinite(d.rayleigh_beta))
-    bad(fmt::format("rayleigh_beta must be a finite number >= 0 s, not {}", d.rayleigh_beta));
-  if (!(d.node_spacing > 0.0) || !std::isfinite(d.node_spacing))
-    bad(fmt::format("node_spacing must be a finite number > 0 m, not {}", d.node_spacing));
+    return bad("poisson_ratio", fmt::format("must be in (-1, 0.5), not {}", d.poisson_ratio), "Set e.g. poisson_ratio = 0.3");
+  if (d.elements < 1) return bad("elements", fmt::format("must be >= 1, not {}", d.elements), "Set e.g. elements = 20");
+  if (d.elements < 2 && d.start_condition == BeamEnd::clamped && d.end_condition == BeamEnd::clamped)
+    return bad("elements", "must be >= 2 for a beam clamped at both ends (one element has no free dof)",
+               "Set e.g. elements = 20");
+  if (!nonnegative(d.rayleigh_alpha))
+    return bad("rayleigh_alpha", fmt::format("must be a finite number >= 0 1/s, not {}", d.rayleigh_alpha),
+               "Set e.g. rayleigh_alpha = 0.0");
+  if (!nonnegative(d.rayleigh_beta))
+    return bad("rayleigh_beta", fmt::format("must be a finite number >= 0 s, not {}", d.rayleigh_beta),
+               "Set e.g. rayleigh_beta = 1.0e-5");
+  if (!positive(d.node_spacing))
+    return bad("node_spacing", fmt::format("must be a finite number > 0 m, not {}", d.node_spacing),
+               "Set node_spacing in m, e.g. node_spacing = 1.0e-3");
   if (!(d.node_spacing <= len))
-    bad(fmt::format("node_spacing {} m must not exceed the beam's length {} m", d.node_spacing,
-                    len));
+    return bad("node_spacing", fmt::format("{} m must not exceed the beam's length {} m", d.node_spacing, len),
+               "Reduce node_spacing (it defaults to the fluid spacing h)");
   if (!finite(d.gravity))
-    bad(fmt::format("gravity must be finite, not [{}, {}] m/s^2", d.gravity.x, d.gravity.y));
-  std::set<std::string> names;
-  for (std::size_t k = 0; k < d.monitors.size(); ++k) {
-    const BeamMonitor& m = d.monitors[k];
-    if (m.name.empty()) bad(fmt::format("monitors[{}].name must be non-empty", k));
-    if (m.name.find('.') != std::string::npos)
-      bad(fmt::format("monitors[{}].name '{}' must not contain a dot (it names history columns)", k,
-                      m.name));
-    if (!names.insert(m.name).second)
-      bad(fmt::format("monitors[{}].name '{}' is used twice", k, m.name));
-    if (!finite(m.at)) bad(fmt::format("monitors[{}].at must be finite", k));
-  }
+    return bad("gravity", fmt::format("must be finite, not [{}, {}] m/s^2", d.gravity.x, d.gravity.y),
+               "Give gravity as [gx, gy] in m/s^2");
+  if (auto problem = check_monitors(d.monitors)) return problem;
   if (!(d.relative_tolerance > 0.0 && d.relative_tolerance < 1.0))
-    bad(fmt::format("relative_tolerance must be in (0, 1), not {}", d.relative_tolerance));
-  if (!(d.absolute_tolerance > 0.0) || !std::isfinite(d.absolute_tolerance))
-    bad(fmt::format("absolute_tolerance must be a finite number > 0 m, not {}",
-                    d.absolute_tolerance));
-  if (d.max_steps < 1) bad(fmt::format("max_steps must be >= 1, not {}", d.max_steps));
+    return bad("relative_tolerance", fmt::format("must be in (0, 1), not {}", d.relative_tolerance), "Use e.g. 1e-6");
+  if (!positive(d.absolute_tolerance))
+    return bad("absolute_tolerance", fmt::format("must be a finite number > 0 m, not {}", d.absolute_tolerance),
+               "Use e.g. 1e-9");
+  if (d.max_steps < 1) return bad("max_steps", fmt::format("must be >= 1, not {}", d.max_steps), "Use e.g. 100000");
   if (d.max_order < 1 || d.max_order > 5)
-    bad(fmt::format("max_order must be in [1, 5], not {}", d.max_order));
+    return bad("max_order", fmt::format("must be in [1, 5], not {}", d.max_order), "Use e.g. 2");
+  return std::nullopt;
 }
 
 ElasticBeam::ElasticBeam(const ElasticBeamDef& def) : def_(def) {
-  validate(def);
+  if (const auto problem = check(def)) throw_invalid("ElasticBeam '" + def.name + "'", *problem);
   length_ = norm(def.end - def.start);
   axis_ = (1.0 / length_) * (def.end - def.start);
   element_length_ = length_ / def.elements;
@@ -183,7 +177,7 @@ void ElasticBeam::setup_wall() {
 }
 
 void ElasticBeam::setup_monitors() {
-  for (const BeamMonitor& m : def_.monitors) {
+  for (const MonitorDef& m : def_.monitors) {
     const double s = std::clamp(dot(m.at - def_.start, axis_), 0.0, length_);
     monitor_arc_.push_back(s);
     monitor_points_.push_back(axis_point(s));
@@ -704,40 +698,7 @@ std::size_t ElasticBeam::recover_penetration(const std::vector<double>& /*x0*/,
     throw std::invalid_argument("ElasticBeam '" + def_.name +
                                 "': recover_penetration needs as many x as y");
   const WallGeometry w = wall();
-  const std::size_t n = w.x.size();
-  Box box{{w.x[0], w.y[0]}, {w.x[0], w.y[0]}};
-  for (std::size_t k = 1; k < n; ++k) {
-    box.lo = {std::min(box.lo.x, w.x[k]), std::min(box.lo.y, w.y[k])};
-    box.hi = {std::max(box.hi.x, w.x[k]), std::max(box.hi.y, w.y[k])};
-  }
-  std::size_t moved = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const Vec2 p{x[i], y[i]};
-    if (!box.contains(p)) continue;
-    bool inside = false;  // ray crossing on the closed polyline
-    for (std::size_t a = 0, b = n - 1; a < n; b = a++)
-      if ((w.y[a] > p.y) != (w.y[b] > p.y) &&
-          p.x < w.x[b] + (p.y - w.y[b]) * (w.x[a] - w.x[b]) / (w.y[a] - w.y[b]))
-        inside = !inside;
-    if (!inside) continue;
-    // Out to the nearest face, then `clearance` along its outward normal (the left of a -> b).
-    double best = std::numeric_limits<double>::infinity();
-    Vec2 target = p;
-    for (std::size_t a = 0; a < n; ++a) {
-      const std::size_t b = (a + 1) % n;
-      const Vec2 pa{w.x[a], w.y[a]}, pb{w.x[b], w.y[b]};
-      const Vec2 q = nearest_on_segment(p, pa, pb);
-      const double d = norm(p - q);
-      if (d < best) {
-        const Vec2 t = (1.0 / norm(pb - pa)) * (pb - pa);
-        best = d;
-        target = q + clearance * Vec2{-t.y, t.x};
-      }
-    }
-    x[i] = target.x, y[i] = target.y;
-    ++moved;
-  }
-  return moved;
+  return Outline(w.x, w.y, true).push_out_inside(x, y, clearance);
 }
 
 std::vector<Reported> ElasticBeam::report() const {

@@ -30,12 +30,6 @@ std::string_view to_string(BeamEnd end);
 /// The BeamEnd that text names ("clamped", "pinned", "free"), or nullopt.
 std::optional<BeamEnd> beam_end_from_string(std::string_view text);
 
-/// A displacement monitor: two history columns <name>.ux, <name>.uy.
-struct BeamMonitor {
-  std::string name;  ///< non-empty, without dots, unique in the beam
-  Vec2 at;  ///< m; the monitor reads the axis point nearest to it in the reference configuration
-};
-
 /// The faces of the beam's outline. "Upper" is the side on the left of start -> end.
 enum class BeamFace {
   upper,  ///< at +thickness/2 along the left normal of start -> end, run start -> end
@@ -52,7 +46,7 @@ struct ElasticBeamDef {
   double thickness = 0.02;
   double density = 2700.0;       ///< kg/m^3, > 0
   double youngs_modulus = 70e9;  ///< E, Pa, > 0
-  double poisson_ratio = 0.33;   ///< nu, in (-1, 0.5); used only with plane_strain
+  double poisson_ratio = 0.3;    ///< nu, in (-1, 0.5); used only with plane_strain
   /// true: the plate modulus E/(1 - nu^2) (a wide plate); false: E (a beam)
   bool plane_strain = false;
   int elements = 20;  ///< beam elements along the axis, >= 1, equal lengths
@@ -62,7 +56,7 @@ struct ElasticBeamDef {
   double rayleigh_beta = 0.0;                  ///< stiffness-proportional damping, s, >= 0
   double node_spacing = 0.0;          ///< the wall nodes' spacing along the outline, m, > 0
   Vec2 gravity{0.0, 0.0};             ///< body force per unit mass, m/s^2
-  std::vector<BeamMonitor> monitors;  ///< reported displacements
+  std::vector<MonitorDef> monitors;   ///< reported displacements: each reads the axis point nearest its `at`
   double relative_tolerance = 1e-6;   ///< IDA's rtol, in (0, 1)
   /// IDA's atol on displacements, m, > 0; rotations get it / length (rad), the velocities
   /// both times omega_ref = sqrt(EI / (rho A L^4)) (m/s, rad/s).
@@ -73,11 +67,14 @@ struct ElasticBeamDef {
   int max_order = 2;
 };
 
+/// The first problem of a beam's definition, naming its field, or nullopt.
+std::optional<DefProblem> check(const ElasticBeamDef& def);
+
 /// An elastic beam target. State: nodal displacements u, w (m), rotations theta (rad) and their
 /// rates, per node from `start` to `end`; time t (s), from 0.
 class ElasticBeam final : public Target {
  public:
-  /// @pre a valid def: a bad value throws std::invalid_argument naming the parameter.
+  /// @pre check(def) finds nothing (else std::invalid_argument).
   explicit ElasticBeam(const ElasticBeamDef& def);
   ~ElasticBeam() override;
   ElasticBeam(const ElasticBeam&) = delete;
@@ -201,7 +198,6 @@ class ElasticBeam final : public Target {
   };
 
   // Setup.
-  void validate(const ElasticBeamDef& def) const;
   void setup_dofs();
   void setup_wall();
   void setup_monitors();

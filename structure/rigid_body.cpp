@@ -54,29 +54,13 @@ double twice_signed_area(const std::vector<Vec2>& p) {
   return a;
 }
 
-// Whether the closed segments [a, b] and [c, d] share a point.
-bool segments_touch(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  auto side = [](Vec2 p, Vec2 q, Vec2 r) {
-    const double v = cross(q - p, r - p);
-    return (v > 0.0) - (v < 0.0);
-  };
-  auto on = [](Vec2 p, Vec2 q, Vec2 r) {  // r on [p, q], given collinear
-    return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y &&
-           r.y <= std::max(p.y, q.y);
-  };
-  const int s1 = side(a, b, c), s2 = side(a, b, d), s3 = side(c, d, a), s4 = side(c, d, b);
-  if (s1 * s2 < 0 && s3 * s4 < 0) return true;
-  return (s1 == 0 && on(a, b, c)) || (s2 == 0 && on(a, b, d)) || (s3 == 0 && on(c, d, a)) ||
-         (s4 == 0 && on(c, d, b));
-}
-
-bool inside_polygon(const std::vector<Vec2>& poly, Vec2 p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2 a = poly[i], b = poly[j];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < b.x + (p.y - b.y) * (a.x - b.x) / (a.y - b.y)) in = !in;
-  }
-  return in;
+// The outline at rest as the definition gives it: a rectangle's corners (clockwise: along the
+// upper (+thickness) face from the start end, then back along the lower), or the polygon, m.
+std::vector<Vec2> given_outline(const RigidBodyDef& d) {
+  if (d.shape != "rectangle") return d.outline;
+  const Vec2 u{std::cos(d.angle), std::sin(d.angle)}, w = perp(u);
+  const Vec2 l = (0.5 * d.size.x) * u, t = (0.5 * d.size.y) * w;
+  return {d.center - l + t, d.center + l + t, d.center + l - t, d.center - l - t};
 }
 
 }  // namespace
@@ -98,7 +82,135 @@ struct RigidBody::State {
   double torque = 0.0;
 };
 
+std::optional<DefProblem> check(const RigidBodyDef& d) {
+  auto bad = [](std::string field, std::string problem, std::string fix) {
+    return DefProblem{std::move(field), std::move(problem), std::move(fix)};
+  };
+  auto not_finite = [](double v) { return !std::isfinite(v); };
+  if (d.name.empty() || d.name.find('.') != std::string::npos)
+    return bad("name", fmt::format("must be non-empty and without dots, not '{}'", d.name), "Give a name such as \"flap\"");
+  if (d.shape == "rectangle") {
+    if (!d.outline.empty())
+      return bad("outline", "is for shape \"polygon\"; a rectangle has center, size and angle",
+                 "Remove it, or set shape = \"polygon\"");
+    if (!finite(d.center)) return bad("center", "must be finite", "Give center as [x, y] in m");
+    if (!(d.size.x > 0.0 && d.size.y > 0.0 && finite(d.size)))
+      return bad("size", fmt::format("must be positive (length, thickness) in m, not [{}, {}]", d.size.x, d.size.y),
+                 "Set size = [length, thickness], e.g. size = [0.3, 0.01]");
+    if (not_finite(d.angle)) return bad("angle", "must be finite", "Give angle in rad");
+  } else if (d.shape == "polygon") {
+    if (!is_zero(d.center) || !is_zero(d.size) || d.angle != 0.0)
+      return bad("center", "and size and angle are for shape \"rectangle\"; a polygon has outline",
+                 "Remove them, or set shape = \"rectangle\"");
+    if (d.outline.size() < 3)
+      return bad("outline", fmt::format("has {} corners; a polygon needs at least 3", d.outline.size()),
+                 "Give at least 3 corners, e.g. outline = [[0.0, 0.0], [0.3, 0.0], [0.3, -0.01]]");
+    for (const Vec2& p : d.outline)
+      if (!finite(p)) return bad("outline", "must have finite corners", "Give each corner as [x, y] in m");
+  } else {
+    return bad("shape", fmt::format("must be \"rectangle\" or \"polygon\", not \"{}\"", d.shape),
+               "Set shape = \"rectangle\" or shape = \"polygon\"");
+  }
+  const std::vector<Vec2> corners = given_outline(d);
+  const std::size_t n = corners.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(norm(corners[(i + 1) % n] - corners[i]) > 0.0))
+      return bad("outline", fmt::format("has two equal consecutive corners ({} and {})", i + 1, (i + 1) % n + 1),
+                 "Remove the repeated corner");
+  const Outline outline(corners, true);
+  if (const auto cross = outline.self_intersection())
+    return bad("outline", fmt::format("crosses itself (edges {} and {})", cross->first, cross->second),
+               "Give a simple polygon: no two edges may cross or touch");
+  if (!(std::abs(twice_signed_area(corners)) > 0.0))
+    return bad("outline", "encloses no area", "Give corners that enclose an area");
+  if (!(d.node_spacing > 0.0) || not_finite(d.node_spacing))
+    return bad("node_spacing", fmt::format("must be a finite number > 0 m, not {}", d.node_spacing),
+               "Set node_spacing in m, e.g. node_spacing = 1.0e-3");
+  double perimeter = 0.0;
+  for (std::size_t i = 0; i < n; ++i) perimeter += norm(corners[(i + 1) % n] - corners[i]);
+  if (perimeter / d.node_spacing > kMaxWallNodes)
+    return bad("node_spacing",
+               fmt::format("{} m gives more than {:g} wall nodes on a perimeter of {} m", d.node_spacing,
+                           kMaxWallNodes, perimeter),
+               "Increase node_spacing (it defaults to the fluid spacing h)");
+  if (auto problem = check_monitors(d.monitors)) return problem;
+
+  if (d.mass) {
+    if (!(*d.mass > 0.0) || not_finite(*d.mass))
+      return bad("mass", fmt::format("must be > 0 kg/m, not {}", *d.mass), "Set mass in kg/m, e.g. mass = 8.1");
+    if (d.density != 0.0)
+      return bad("mass", "and density are both given; the mass is density times area",
+                 "Give one of them: remove mass or density");
+  } else if (!(d.density > 0.0) || not_finite(d.density)) {
+    return bad("density", fmt::format("must be > 0 kg/m^3 (or give mass), not {}", d.density),
+               "Set density in kg/m^3, e.g. density = 2700.0");
+  }
+  if (d.inertia && (!(*d.inertia > 0.0) || not_finite(*d.inertia)))
+    return bad("inertia", fmt::format("must be > 0 kg m^2/m, not {}", *d.inertia), "Set inertia in kg m^2/m");
+  for (const auto& [field, v] : {std::pair{"rotational_stiffness", d.rotational_stiffness},
+                                 std::pair{"rotational_damping", d.rotational_damping}, std::pair{"kx", d.kx},
+                                 std::pair{"ky", d.ky}, std::pair{"cx", d.cx}, std::pair{"cy", d.cy}})
+    if (!(v >= 0.0) || not_finite(v))
+      return bad(field, fmt::format("must be a finite number >= 0, not {}", v), "Give a stiffness or damping >= 0");
+  if (!finite(d.gravity)) return bad("gravity", "must be finite", "Give gravity as [gx, gy] in m/s^2");
+  if (not_finite(d.initial_rotation)) return bad("initial_rotation", "must be finite", "Give it in rad");
+  if (not_finite(d.initial_angular_velocity)) return bad("initial_angular_velocity", "must be finite", "Give it in rad/s");
+  if (!finite(d.initial_displacement)) return bad("initial_displacement", "must be finite", "Give it as [x, y] in m");
+  if (!finite(d.initial_velocity)) return bad("initial_velocity", "must be finite", "Give it as [vx, vy] in m/s");
+
+  const bool no_linear_springs = d.kx == 0.0 && d.ky == 0.0 && d.cx == 0.0 && d.cy == 0.0;
+  const bool no_locks = !d.lock_x && !d.lock_y && !d.lock_rotation.has_value();
+  const std::string mount = fmt::format("a rigid_body of mount \"{}\"", d.mount);
+  if (d.mount == "hinged") {
+    if (!d.hinge) return bad("hinge", "is required for mount \"hinged\"", "Add hinge = [x, y], the ground pivot in m");
+    if (!finite(*d.hinge)) return bad("hinge", "must be finite", "Give hinge as [x, y] in m");
+    if (!no_linear_springs) return bad("kx", "and ky, cx, cy are not used by " + mount, "Remove them, or set mount = \"springs\"");
+    if (!no_locks) return bad("lock_x", "and lock_y, lock_rotation are not used by " + mount, "Remove them, or set mount = \"springs\"");
+    if (!is_zero(d.initial_displacement))
+      return bad("initial_displacement", "must be zero for a hinged body", "Use initial_rotation");
+    if (!is_zero(d.initial_velocity))
+      return bad("initial_velocity", "must be zero for a hinged body", "Use initial_angular_velocity");
+  } else if (d.mount == "springs") {
+    if (d.hinge) return bad("hinge", "is not used by " + mount + " (only a hinged body has a hinge)", "Remove it, or set mount = \"hinged\"");
+    const bool rotation_locked = d.lock_rotation.value_or(true);
+    if (d.lock_x && d.lock_y && rotation_locked)
+      return bad(d.lock_rotation ? "lock_rotation" : "lock_y",
+                 "locks the last free motion: lock_x, lock_y and lock_rotation (default true) are all true, so "
+                 "nothing could move",
+                 "Unlock one of them, e.g. lock_y = false");
+    for (const auto& [lock, k, c, axis] : {std::tuple{d.lock_x, d.kx, d.cx, 'x'}, std::tuple{d.lock_y, d.ky, d.cy, 'y'}}) {
+      if (lock && (k != 0.0 || c != 0.0))
+        return bad(fmt::format("k{}", axis), fmt::format("and c{} do not apply: the motion is locked (lock_{} = true)", axis, axis),
+                   "Remove them, or unlock that motion");
+      const double u0 = axis == 'x' ? d.initial_displacement.x : d.initial_displacement.y;
+      const double v0 = axis == 'x' ? d.initial_velocity.x : d.initial_velocity.y;
+      if (lock && (u0 != 0.0 || v0 != 0.0))
+        return bad("initial_displacement", fmt::format("and initial_velocity must have no {} part when lock_{} is true", axis, axis),
+                   "Remove it, or unlock that motion");
+    }
+    if (rotation_locked && (d.rotational_stiffness != 0.0 || d.rotational_damping != 0.0))
+      return bad("rotational_stiffness", "and rotational_damping do not apply: the rotation is locked (lock_rotation defaults to true)",
+                 "Remove them, or set lock_rotation = false");
+    if (rotation_locked && (d.initial_rotation != 0.0 || d.initial_angular_velocity != 0.0))
+      return bad("initial_rotation", "and initial_angular_velocity must be zero when the rotation is locked",
+                 "Remove them, or set lock_rotation = false");
+  } else if (d.mount == "free") {
+    if (d.hinge) return bad("hinge", "is not used by " + mount + " (only a hinged body has a hinge)", "Remove it, or set mount = \"hinged\"");
+    for (const auto& [field, v] : {std::pair{"rotational_stiffness", d.rotational_stiffness},
+                                   std::pair{"rotational_damping", d.rotational_damping}, std::pair{"kx", d.kx},
+                                   std::pair{"ky", d.ky}, std::pair{"cx", d.cx}, std::pair{"cy", d.cy}})
+      if (v != 0.0)
+        return bad(field, "is not used by " + mount + " (no spring holds it)", "Remove it, or set mount = \"springs\"");
+    if (!no_locks) return bad("lock_x", "and lock_y, lock_rotation are not used by " + mount, "Remove them, or set mount = \"springs\"");
+  } else {
+    return bad("mount", fmt::format("must be \"hinged\", \"springs\" or \"free\", not \"{}\"", d.mount),
+               "Set mount = \"hinged\", \"springs\" or \"free\"");
+  }
+  return std::nullopt;
+}
+
 RigidBody::RigidBody(const RigidBodyDef& def) : def_(def), box2d_(std::make_unique<Box2D>()) {
+  if (const auto problem = check(def)) throw_invalid("RigidBody '" + def.name + "'", *problem);
   setup_geometry();
   setup_mass();
   setup_box2d();
@@ -109,48 +221,8 @@ RigidBody::RigidBody(const RigidBodyDef& def) : def_(def), box2d_(std::make_uniq
 RigidBody::~RigidBody() = default;
 
 void RigidBody::setup_geometry() {
-  const RigidBodyDef& d = def_;
-  auto fail = [&](const std::string& field, const std::string& problem) {
-    throw std::invalid_argument("RigidBody '" + d.name + "': " + field + " " + problem);
-  };
-  if (d.name.empty() || d.name.find('.') != std::string::npos)
-    fail("name", "must be non-empty and without dots, not '" + d.name + "'");
-
-  // The outline in its rest position, m.
-  std::vector<Vec2> outline;
-  if (d.shape == "rectangle") {
-    if (!d.outline.empty())
-      fail("outline", "is for shape \"polygon\"; a rectangle has center, size and angle");
-    if (!finite(d.center)) fail("center", "must be finite");
-    if (!(d.size.x > 0.0 && d.size.y > 0.0 && finite(d.size)))
-      fail("size",
-           fmt::format("must be {{length, thickness}} > 0 m, not {{{}, {}}}", d.size.x, d.size.y));
-    if (!std::isfinite(d.angle)) fail("angle", "must be finite");
-    const Vec2 u{std::cos(d.angle), std::sin(d.angle)}, w = perp(u);
-    const Vec2 l = (0.5 * d.size.x) * u, t = (0.5 * d.size.y) * w;
-    // Clockwise: along the upper (+thickness) face from the start end, then back along the lower.
-    outline = {d.center - l + t, d.center + l + t, d.center + l - t, d.center - l - t};
-  } else if (d.shape == "polygon") {
-    if (!is_zero(d.center) || !is_zero(d.size) || d.angle != 0.0)
-      fail("center, size and angle", "are for shape \"rectangle\"; a polygon has outline");
-    outline = d.outline;
-    if (outline.size() < 3)
-      fail("outline", fmt::format("needs at least 3 corners, not {}", outline.size()));
-    for (const Vec2& p : outline)
-      if (!finite(p)) fail("outline", "must have finite corners");
-  } else {
-    fail("shape", "must be \"rectangle\" or \"polygon\", not \"" + d.shape + "\"");
-  }
+  std::vector<Vec2> outline = given_outline(def_);
   const std::size_t n = outline.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!(norm(outline[(i + 1) % n] - outline[i]) > 0.0))
-      fail("outline", fmt::format("has two equal consecutive corners ({})", i));
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
-      if (segments_touch(outline[i], outline[i + 1], outline[j], outline[(j + 1) % n]))
-        fail("outline", fmt::format("crosses itself (edges {} and {})", i, j));
-    }
-  }
   // Clockwise, so that the fluid outside is on the left of each a -> b; corner 0 stays first.
   if (twice_signed_area(outline) > 0.0) std::reverse(outline.begin() + 1, outline.end());
 
@@ -165,7 +237,6 @@ void RigidBody::setup_geometry() {
     c6 = c6 + k * (p + q);
     j12 += k * (dot(p, p) + dot(p, q) + dot(q, q));
   }
-  if (!(a2 > 0.0)) fail("outline", "encloses no area");
   area_ = 0.5 * a2;
   const Vec2 centroid_rel = (1.0 / (3.0 * a2)) * c6;
   rest_center_ = outline[0] + centroid_rel;
@@ -173,125 +244,34 @@ void RigidBody::setup_geometry() {
   for (const Vec2& p : outline) outline_local_.push_back(p - rest_center_);
 
   // Wall nodes: each edge in equal parts of about node_spacing, its corners included.
-  if (!(d.node_spacing > 0.0) || !std::isfinite(d.node_spacing))
-    fail("node_spacing", fmt::format("must be a finite number > 0 m, not {}", d.node_spacing));
-  double perimeter = 0.0;
-  for (std::size_t i = 0; i < n; ++i) perimeter += norm(outline[(i + 1) % n] - outline[i]);
-  if (perimeter / d.node_spacing > kMaxWallNodes)
-    fail("node_spacing", fmt::format("{} m gives more than {:g} wall nodes on a perimeter of {} m",
-                                     d.node_spacing, kMaxWallNodes, perimeter));
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 a = outline_local_[i], b = outline_local_[(i + 1) % n];
-    const long parts = std::max(1L, std::lround(norm(b - a) / d.node_spacing));
+    const long parts = std::max(1L, std::lround(norm(b - a) / def_.node_spacing));
     for (long k = 0; k < parts; ++k)
       nodes_local_.push_back(a + (static_cast<double>(k) / static_cast<double>(parts)) * (b - a));
-  }
-
-  for (std::size_t i = 0; i < d.monitors.size(); ++i) {
-    const RigidBodyMonitor& m = d.monitors[i];
-    if (m.name.empty() || m.name.find('.') != std::string::npos)
-      fail("monitors",
-           fmt::format("[{}].name must be non-empty and without dots, not '{}'", i, m.name));
-    if (!finite(m.at)) fail("monitors", fmt::format("[{}].at must be finite", i));
-    for (std::size_t j = 0; j < i; ++j)
-      if (d.monitors[j].name == m.name) fail("monitors", "has two monitors named '" + m.name + "'");
   }
 }
 
 void RigidBody::setup_mass() {
   const RigidBodyDef& d = def_;
-  auto fail = [&](const std::string& field, const std::string& problem) {
-    throw std::invalid_argument("RigidBody '" + d.name + "': " + field + " " + problem);
-  };
-  auto check_nonnegative = [&](const char* field, double v) {
-    if (!(v >= 0.0) || !std::isfinite(v))
-      fail(field, fmt::format("must be a finite number >= 0, not {}", v));
-  };
-  auto must_be_default = [&](const char* field, bool is_default) {
-    if (!is_default) fail(field, "does not apply to mount \"" + d.mount + "\"");
-  };
-
-  if (d.mass) {
-    if (!(*d.mass > 0.0) || !std::isfinite(*d.mass))
-      fail("mass", fmt::format("must be > 0 kg/m, not {}", *d.mass));
-    if (d.density != 0.0) fail("density", "and mass are both given; give one of them");
-    mass_ = *d.mass;
-  } else {
-    if (!(d.density > 0.0) || !std::isfinite(d.density))
-      fail("density", fmt::format("must be > 0 kg/m^3 (or give mass), not {}", d.density));
-    mass_ = d.density * area_;
-  }
-  if (d.inertia) {
-    if (!(*d.inertia > 0.0) || !std::isfinite(*d.inertia))
-      fail("inertia", fmt::format("must be > 0 kg m^2/m, not {}", *d.inertia));
-    inertia_ = *d.inertia;
-  } else {
-    inertia_ = mass_ / area_ * polar_moment_;  // the mass spread uniformly over the outline
-  }
-
-  check_nonnegative("rotational_stiffness", d.rotational_stiffness);
-  check_nonnegative("rotational_damping", d.rotational_damping);
-  check_nonnegative("kx", d.kx);
-  check_nonnegative("ky", d.ky);
-  check_nonnegative("cx", d.cx);
-  check_nonnegative("cy", d.cy);
-  if (!finite(d.gravity)) fail("gravity", "must be finite");
-  if (!std::isfinite(d.initial_rotation)) fail("initial_rotation", "must be finite");
-  if (!finite(d.initial_displacement)) fail("initial_displacement", "must be finite");
-  if (!finite(d.initial_velocity)) fail("initial_velocity", "must be finite");
-  if (!std::isfinite(d.initial_angular_velocity))
-    fail("initial_angular_velocity", "must be finite");
-
-  const bool no_linear_springs = d.kx == 0.0 && d.ky == 0.0 && d.cx == 0.0 && d.cy == 0.0;
-  const bool no_locks = !d.lock_x && !d.lock_y && !d.lock_rotation.has_value();
+  mass_ = d.mass ? *d.mass : d.density * area_;
+  inertia_ = d.inertia ? *d.inertia : mass_ / area_ * polar_moment_;  // default: the mass spread uniformly
   if (d.mount == "hinged") {
     mount_ = Mount::kHinged;
-    if (!d.hinge) fail("hinge", "is required for mount \"hinged\"");
-    if (!finite(*d.hinge)) fail("hinge", "must be finite");
-    must_be_default("kx, ky, cx and cy", no_linear_springs);
-    must_be_default("lock_x, lock_y and lock_rotation", no_locks);
-    if (!is_zero(d.initial_displacement))
-      fail("initial_displacement", "must be zero for a hinged body: use initial_rotation");
-    if (!is_zero(d.initial_velocity))
-      fail("initial_velocity", "must be zero for a hinged body: use initial_angular_velocity");
     const Vec2 arm = rest_center_ - *d.hinge;
     pivot_inertia_ = inertia_ + mass_ * dot(arm, arm);  // parallel axis
     origin_ = *d.hinge;
     lock_rotation_ = false;
   } else if (d.mount == "springs") {
     mount_ = Mount::kSprings;
-    must_be_default("hinge", !d.hinge.has_value());
     lock_rotation_ = d.lock_rotation.value_or(true);
-    if (d.lock_x && d.lock_y && lock_rotation_)
-      fail("lock_x, lock_y and lock_rotation", "are all true: nothing could move; unlock one");
-    if (d.lock_x && (d.kx != 0.0 || d.cx != 0.0))
-      fail("kx and cx", "must be zero when lock_x is true");
-    if (d.lock_y && (d.ky != 0.0 || d.cy != 0.0))
-      fail("ky and cy", "must be zero when lock_y is true");
-    if (d.lock_x && (d.initial_displacement.x != 0.0 || d.initial_velocity.x != 0.0))
-      fail("initial_displacement.x and initial_velocity.x", "must be zero when lock_x is true");
-    if (d.lock_y && (d.initial_displacement.y != 0.0 || d.initial_velocity.y != 0.0))
-      fail("initial_displacement.y and initial_velocity.y", "must be zero when lock_y is true");
-    if (lock_rotation_ && (d.rotational_stiffness != 0.0 || d.rotational_damping != 0.0))
-      fail("rotational_stiffness and rotational_damping",
-           "must be zero when lock_rotation is true");
-    if (lock_rotation_ && (d.initial_rotation != 0.0 || d.initial_angular_velocity != 0.0))
-      fail("initial_rotation and initial_angular_velocity",
-           "must be zero when lock_rotation is true");
     pivot_inertia_ = inertia_;
     origin_ = rest_center_;
-  } else if (d.mount == "free") {
+  } else {
     mount_ = Mount::kFree;
-    must_be_default("hinge", !d.hinge.has_value());
-    must_be_default("kx, ky, cx and cy", no_linear_springs);
-    must_be_default("rotational_stiffness and rotational_damping",
-                    d.rotational_stiffness == 0.0 && d.rotational_damping == 0.0);
-    must_be_default("lock_x, lock_y and lock_rotation", no_locks);
     pivot_inertia_ = inertia_;
     origin_ = rest_center_;
     lock_rotation_ = false;
-  } else {
-    fail("mount", "must be \"hinged\", \"springs\" or \"free\", not \"" + d.mount + "\"");
   }
 }
 
@@ -389,13 +369,13 @@ Vec2 RigidBody::position_of(Vec2 p) const {
   return center_of_mass() + rotate(p - rest_center_, std::cos(a), std::sin(a));
 }
 
-std::vector<Vec2> RigidBody::outline_now() const {
+Outline RigidBody::outline_now() const {
   const Vec2 center = center_of_mass();
   const double a = rotation(), c = std::cos(a), s = std::sin(a);
   std::vector<Vec2> out;
   out.reserve(outline_local_.size());
   for (const Vec2& r : outline_local_) out.push_back(center + rotate(r, c, s));
-  return out;
+  return Outline(std::move(out), true);
 }
 
 WallGeometry RigidBody::wall() const {
@@ -431,50 +411,14 @@ void RigidBody::set_loads(const std::vector<double>& fx, const std::vector<doubl
 }
 
 bool RigidBody::inside(Vec2 p) const {
-  return inside_polygon(outline_now(), p);
+  return outline_now().contains(p);
 }
 
 std::size_t RigidBody::recover_penetration(const std::vector<double>& /*x0*/,
                                            const std::vector<double>& /*y0*/,
                                            std::vector<double>& x, std::vector<double>& y,
                                            double clearance) const {
-  if (!(clearance >= 0.0))
-    throw std::invalid_argument(def_.name + ": recover_penetration needs clearance >= 0 m");
-  const std::vector<Vec2> poly = outline_now();
-  const std::size_t n = poly.size();
-  Box box{poly[0], poly[0]};
-  for (const Vec2& p : poly) {
-    box.lo = {std::min(box.lo.x, p.x), std::min(box.lo.y, p.y)};
-    box.hi = {std::max(box.hi.x, p.x), std::max(box.hi.y, p.y)};
-  }
-  std::size_t moved = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const Vec2 p{x[i], y[i]};
-    if (!box.contains(p) || !inside_polygon(poly, p)) continue;
-    // The nearest point of the outline, then `clearance` further along p -> it: the outward
-    // normal of a face, or a direction in a corner's normal cone.
-    double best = std::numeric_limits<double>::infinity();
-    Vec2 q = poly[0];
-    std::size_t face = 0;
-    for (std::size_t j = 0; j < n; ++j) {
-      const Vec2 a = poly[j], ab = poly[(j + 1) % n] - a;
-      const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
-      const Vec2 candidate = a + t * ab;
-      const double dist = norm(p - candidate);
-      if (dist < best) best = dist, q = candidate, face = j;
-    }
-    Vec2 out;
-    if (best > 0.0) {
-      out = (1.0 / best) * (q - p);
-    } else {  // on the outline: the face's outward normal (the left of a -> b)
-      const Vec2 ab = poly[(face + 1) % n] - poly[face];
-      out = (1.0 / norm(ab)) * perp(ab);
-    }
-    const Vec2 r = q + clearance * out;
-    x[i] = r.x, y[i] = r.y;
-    ++moved;
-  }
-  return moved;
+  return outline_now().push_out_inside(x, y, clearance);
 }
 
 int RigidBody::substeps(double dt) const {
@@ -597,7 +541,7 @@ double RigidBody::kinetic_energy() const {
 
 std::vector<Reported> RigidBody::report() const {
   std::vector<Reported> r{{"fx", force_.x}, {"fy", force_.y}, {"angle", rotation()}};
-  for (const RigidBodyMonitor& m : def_.monitors) {
+  for (const MonitorDef& m : def_.monitors) {
     const Vec2 u = position_of(m.at) - m.at;
     r.push_back({m.name + ".ux", u.x});
     r.push_back({m.name + ".uy", u.y});

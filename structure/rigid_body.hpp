@@ -11,19 +11,14 @@
 #include <vector>
 
 #include "common/vec2.hpp"
+#include "structure/outline.hpp"
 #include "structure/target.hpp"
 
 namespace gannet::structure {
 
-/// A body point that the report follows: history columns <target>.<name>.ux and .uy.
-struct RigidBodyMonitor {
-  std::string name;  ///< non-empty, without dots, unique within the body
-  Vec2 at;           ///< the point at rest, m; rigidly attached (need not lie inside)
-};
-
 /// A rigid body's definition. Its geometry is the rest configuration, where every spring is
 /// relaxed; the initial_* fields start it away from rest. Fields that do not apply to its
-/// mount must keep their defaults (std::invalid_argument otherwise, naming the field).
+/// mount must keep their defaults (check() names the one that does not).
 struct RigidBodyDef {
   std::string name = "body";
   std::string mount = "hinged";  ///< "hinged", "springs" or "free"
@@ -53,7 +48,7 @@ struct RigidBodyDef {
 
   Vec2 gravity{0.0, 0.0};     ///< body force per unit mass, m/s^2, any mount
   double node_spacing = 0.0;  ///< wall-node spacing along the outline, m (> 0); corners are nodes
-  std::vector<RigidBodyMonitor> monitors;
+  std::vector<MonitorDef> monitors;  ///< body points rigidly attached (need not lie inside)
 
   double initial_rotation = 0.0;          ///< rad, ccw; about the hinge, or the centre of mass
   Vec2 initial_displacement{0.0, 0.0};    ///< springs, free: of the centre of mass, m
@@ -61,9 +56,12 @@ struct RigidBodyDef {
   double initial_angular_velocity = 0.0;  ///< rad/s
 };
 
+/// The first problem of a rigid body's definition, naming its field, or nullopt.
+std::optional<DefProblem> check(const RigidBodyDef& def);
+
 class RigidBody final : public Target {
  public:
-  /// @pre a valid def (else std::invalid_argument naming the field).
+  /// @pre check(def) finds nothing (else std::invalid_argument).
   explicit RigidBody(const RigidBodyDef& def);
   ~RigidBody() override;
 
@@ -113,7 +111,9 @@ class RigidBody final : public Target {
   double torque() const { return torque_; }
   /// Kinetic energy, J/m.
   double kinetic_energy() const;
-  /// Whether p (m) lies inside the outline now (ray crossing, in double).
+  /// The outline now, its corners clockwise, m.
+  Outline outline_now() const;
+  /// Whether p (m) lies inside the outline now.
   bool inside(Vec2 p) const;
   /// How many Box2D substeps advance(dt) takes from the present state and loads.
   int substeps(double dt) const;
@@ -123,7 +123,6 @@ class RigidBody final : public Target {
   void setup_geometry();
   void setup_mass();
   void setup_box2d();
-  std::vector<Vec2> outline_now() const;
 
   struct Box2D;
   struct State;

@@ -6,21 +6,20 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <variant>
+
+#include <fmt/format.h>
 
 #include "structure/box2d_units.hpp"
 
 namespace gannet::structure {
 namespace {
 
-Vec2 nearest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double len2 = dot(ab, ab);
-  double s = len2 > 0.0 ? dot(p - a, ab) / len2 : 0.0;
-  s = std::clamp(s, 0.0, 1.0);
-  return a + s * ab;
-}
+constexpr std::string_view kNoseExample = "[[-0.040, -0.100], [0.0, 0.100], [0.040, -0.100]]";
 
-// The nose's apex parameter: where derivative().y changes sign (the highest such point).
+// The nose's apex parameter: where derivative().y changes sign (the highest such point), or -1
+// when there is none inside (0, 1).
 double find_apex(const BSpline& nose) {
   constexpr int kSamples = 256;
   double best_u = -1.0, best_y = -std::numeric_limits<double>::infinity();
@@ -47,55 +46,58 @@ double find_apex(const BSpline& nose) {
     }
     u_prev = u, f_prev = f;
   }
-  if (!(best_u > 0.0 && best_u < 1.0))
-    throw std::invalid_argument(
-        "RigidLeadingEdge: the nose has no apex (no point where its tangent is horizontal and y is highest); "
-        "check nose_control_points");
-  return best_u;
-}
-
-// Signed area of a closed polygon, m^2 (negative when clockwise).
-double signed_area(const WallGeometry& w) {
-  double a = 0.0;
-  const std::size_t n = w.x.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j = (i + 1) % n;
-    a += w.x[i] * w.y[j] - w.x[j] * w.y[i];
-  }
-  return 0.5 * a;
+  return best_u > 0.0 && best_u < 1.0 ? best_u : -1.0;
 }
 
 }  // namespace
 
-struct RigidLeadingEdge::Box2D {
-  b2World world{b2Vec2(0.0f, 0.0f)};
-  b2Body* body = nullptr;
-  b2ChainShape chain;
-  b2DynamicTree tree;                 // one proxy per wall segment
-  std::vector<std::size_t> segments;  // proxy user data: the segment index
+/// The wall of a leading edge: its nose, its nodes clockwise (node 0 first), the apex parameter.
+struct RigidLeadingEdge::Geometry {
+  BSpline nose;
+  std::vector<Vec2> nodes;  ///< m
+  double u_apex = 0.5;
 };
 
-RigidLeadingEdge::RigidLeadingEdge(const RigidLeadingEdgeDef& def)
-    : FixedTarget(def.name), def_(def), nose_(def.nose_control_points, def.degree),
-      box2d_(std::make_unique<Box2D>()) {
+/// The wall nodes: each half of the nose by arc length (so the apex is a node), then the
+/// straight segments, never repeating a corner; or what is wrong with the definition.
+std::variant<RigidLeadingEdge::Geometry, DefProblem> RigidLeadingEdge::geometry_of(const RigidLeadingEdgeDef& def) {
   const double spacing = def.node_spacing;
   if (!(spacing > 0.0) || !std::isfinite(spacing))
-    throw std::invalid_argument("RigidLeadingEdge '" + def.name + "': node_spacing must be a finite number > 0 m, not " +
-                                std::to_string(spacing));
+    return DefProblem{"node_spacing", fmt::format("must be a finite number > 0 m, not {}", spacing),
+                      "Set node_spacing in m, e.g. node_spacing = 1.0e-3"};
   if (!(spacing * kBox2DUnitsPerMetre > 2.0 * static_cast<double>(b2_linearSlop)))
-    throw std::invalid_argument(
-        "RigidLeadingEdge '" + def.name + "': node_spacing " + std::to_string(spacing) +
-        " m is too small for the Box2D scale: it must exceed 2 b2_linearSlop = " +
-        std::to_string(2.0 * static_cast<double>(b2_linearSlop) / kBox2DUnitsPerMetre) + " m");
-
-  // Nodes: each half of the nose by arc length (so the apex is a node), then the straight
-  // segments, never repeating a corner.
-  u_apex_ = find_apex(nose_);
-  apex_ = nose_.point(u_apex_);
-  auto add = [&](Vec2 p) { wall_.x.push_back(p.x), wall_.y.push_back(p.y); };
-  for (double u : nose_.parameters_at_arc_length(spacing, 0.0, u_apex_)) add(nose_.point(u));
-  const std::vector<double> second = nose_.parameters_at_arc_length(spacing, u_apex_, 1.0);
-  for (std::size_t i = 1; i < second.size(); ++i) add(nose_.point(second[i]));
+    return DefProblem{"node_spacing",
+                      fmt::format("{} m is too small for the Box2D scale: it must exceed 2 b2_linearSlop = {:.3g} m",
+                                  spacing, 2.0 * static_cast<double>(b2_linearSlop) / kBox2DUnitsPerMetre),
+                      "Increase node_spacing (it defaults to the fluid spacing h)"};
+  if (def.degree < 1)
+    return DefProblem{"degree", fmt::format("must be an integer >= 1, not {}", def.degree), "Set e.g. degree = 2"};
+  const std::size_t count = def.nose_control_points.size();
+  if (count < static_cast<std::size_t>(def.degree) + 1)
+    return DefProblem{"nose",
+                      fmt::format("has {} control point{}, too few for a B-spline of degree {}: it needs at least "
+                                  "degree + 1 = {}",
+                                  count, count == 1 ? "" : "s", def.degree, def.degree + 1),
+                      fmt::format("Give at least {} control points, e.g. nose = {} with degree = 2, or lower degree",
+                                  def.degree + 1, kNoseExample)};
+  for (const std::vector<Vec2>* points : {&def.nose_control_points, &def.straight_points})
+    for (const Vec2 p : *points)
+      if (!std::isfinite(p.x) || !std::isfinite(p.y))
+        return DefProblem{points == &def.straight_points ? "straight" : "nose", "must have finite points",
+                          "Give every point as [x, y] in m"};
+  Geometry g{BSpline(def.nose_control_points, def.degree), {}, 0.5};
+  const BSpline& nose = g.nose;
+  g.u_apex = find_apex(nose);
+  if (g.u_apex < 0.0)
+    return DefProblem{"nose",
+                      "has no apex: its curve has no point where the tangent is horizontal and y is highest",
+                      fmt::format("Give nose control points whose curve has a highest point with a horizontal "
+                                  "tangent inside it, e.g. nose = {}",
+                                  kNoseExample)};
+  std::vector<Vec2>& nodes = g.nodes;
+  for (double u : nose.parameters_at_arc_length(spacing, 0.0, g.u_apex)) nodes.push_back(nose.point(u));
+  const std::vector<double> second = nose.parameters_at_arc_length(spacing, g.u_apex, 1.0);
+  for (std::size_t i = 1; i < second.size(); ++i) nodes.push_back(nose.point(second[i]));
   std::vector<Vec2> corners{def.nose_control_points.back()};
   corners.insert(corners.end(), def.straight_points.begin(), def.straight_points.end());
   corners.push_back(def.nose_control_points.front());
@@ -105,49 +107,66 @@ RigidLeadingEdge::RigidLeadingEdge(const RigidLeadingEdgeDef& def)
     if (!(len > 0.0)) continue;
     const long n = std::max(1L, std::lround(len / spacing));
     const bool last = c + 2 == corners.size();  // its end is node 0
-    for (long k = 1; k <= (last ? n - 1 : n); ++k) add(a + (static_cast<double>(k) / static_cast<double>(n)) * (b - a));
+    for (long k = 1; k <= (last ? n - 1 : n); ++k)
+      nodes.push_back(a + (static_cast<double>(k) / static_cast<double>(n)) * (b - a));
   }
-  const std::size_t count = wall_.x.size();
-  if (count < 3) throw std::invalid_argument("RigidLeadingEdge '" + def.name + "': the outline needs >= 3 nodes");
+  const std::string outline_fix =
+      "Check nose, straight and node_spacing: the outline must be a closed polygon enclosing an area, its "
+      "segments longer than node_spacing allows";
+  if (nodes.size() < 3) return DefProblem{"", "has an outline of fewer than 3 nodes", outline_fix};
   // Clockwise, so that the fluid outside is on the left of each a -> b. Node 0 stays first.
-  const double area = signed_area(wall_);
-  if (!(area != 0.0)) throw std::invalid_argument("RigidLeadingEdge '" + def.name + "': the outline encloses no area");
-  if (area > 0.0) {
-    std::reverse(wall_.x.begin() + 1, wall_.x.end());
-    std::reverse(wall_.y.begin() + 1, wall_.y.end());
+  const double area = Outline(nodes, true).signed_area();
+  if (!(area != 0.0)) return DefProblem{"", "has an outline that encloses no area", outline_fix};
+  if (area > 0.0) std::reverse(nodes.begin() + 1, nodes.end());
+  // Box2D's chain (b2ChainShape asserts it) needs its vertices more than b2_linearSlop apart.
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const b2Vec2 d = to_box2d(nodes[(i + 1) % nodes.size()]) - to_box2d(nodes[i]);
+    if (!(d.Length() > b2_linearSlop))
+      return DefProblem{"", "has two wall nodes closer than Box2D's linear slop: a straight segment is shorter "
+                            "than the spacing allows, or node_spacing is too small for the Box2D scale",
+                        outline_fix};
   }
+  return g;
+}
+
+std::optional<DefProblem> check(const RigidLeadingEdgeDef& def) {
+  auto g = RigidLeadingEdge::geometry_of(def);
+  if (auto* problem = std::get_if<DefProblem>(&g)) return std::move(*problem);
+  return std::nullopt;
+}
+
+struct RigidLeadingEdge::Box2D {
+  b2World world{b2Vec2(0.0f, 0.0f)};
+  b2Body* body = nullptr;
+  b2ChainShape chain;
+};
+
+RigidLeadingEdge::Geometry RigidLeadingEdge::checked_geometry(const RigidLeadingEdgeDef& def) {
+  auto geometry = geometry_of(def);
+  if (const auto* problem = std::get_if<DefProblem>(&geometry)) throw_invalid("RigidLeadingEdge '" + def.name + "'", *problem);
+  return std::get<Geometry>(std::move(geometry));
+}
+
+RigidLeadingEdge::RigidLeadingEdge(const RigidLeadingEdgeDef& def) : RigidLeadingEdge(def, checked_geometry(def)) {}
+
+RigidLeadingEdge::RigidLeadingEdge(const RigidLeadingEdgeDef& def, const Geometry& g)
+    : FixedTarget(def.name), def_(def), nose_(g.nose), u_apex_(g.u_apex), apex_(g.nose.point(g.u_apex)),
+      outline_(g.nodes, true), box2d_(std::make_unique<Box2D>()) {
+  const std::size_t count = g.nodes.size();
+  for (const Vec2 p : g.nodes) wall_.x.push_back(p.x), wall_.y.push_back(p.y);
   wall_.closed = true;
   wall_.vx.assign(count, 0.0);
   wall_.vy.assign(count, 0.0);
 
   // Box2D: one-sided chain edges collide on their right, so the loop is given counter-clockwise
-  // (the reverse of the wall order) to face the fluid outside. Its vertices must be more than
-  // b2_linearSlop apart (b2ChainShape asserts it).
+  // (the reverse of the wall order) to face the fluid outside.
   std::vector<b2Vec2> vertices;
-  for (std::size_t i = count; i-- > 0;) vertices.push_back(to_box2d({wall_.x[i], wall_.y[i]}));
-  for (std::size_t i = 0; i < count; ++i) {
-    const b2Vec2 d = vertices[(i + 1) % count] - vertices[i];
-    if (!(d.Length() > b2_linearSlop))
-      throw std::invalid_argument("RigidLeadingEdge '" + def.name +
-                                  "': two wall nodes are closer than Box2D's linear slop; a straight segment is "
-                                  "shorter than the spacing allows, or node_spacing is too small for the Box2D scale");
-  }
+  for (std::size_t i = count; i-- > 0;) vertices.push_back(to_box2d(g.nodes[i]));
   b2BodyDef body_def;
   body_def.type = b2_staticBody;
   box2d_->body = box2d_->world.CreateBody(&body_def);
   box2d_->chain.CreateLoop(vertices.data(), static_cast<int32>(count));
   box2d_->body->CreateFixture(&box2d_->chain, 0.0f);
-  // STACK.md: QueryAABB on a chain does not say which segment it hit, so a tree of segments.
-  box2d_->segments.resize(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    box2d_->segments[i] = i;
-    const b2Vec2 a = to_box2d({wall_.x[i], wall_.y[i]});
-    const b2Vec2 b = to_box2d({wall_.x[(i + 1) % count], wall_.y[(i + 1) % count]});
-    b2AABB box;
-    box.lowerBound = b2Min(a, b);
-    box.upperBound = b2Max(a, b);
-    box2d_->tree.CreateProxy(box, &box2d_->segments[i]);
-  }
 }
 
 RigidLeadingEdge::~RigidLeadingEdge() = default;
@@ -159,97 +178,11 @@ void RigidLeadingEdge::set_loads(const std::vector<double>& fx, const std::vecto
     moment_ += cross(Vec2{wall_.x[i], wall_.y[i]} - apex_, Vec2{fx[i], fy[i]});
 }
 
-Vec2 RigidLeadingEdge::outward_normal(std::size_t i) const {
-  const std::size_t j = (i + 1) % wall_.x.size();
-  const Vec2 t{wall_.x[j] - wall_.x[i], wall_.y[j] - wall_.y[i]};
-  const double len = norm(t);
-  return {-t.y / len, t.x / len};  // the left of a -> b: the fluid side
-}
-
-RigidLeadingEdge::Nearest RigidLeadingEdge::nearest(Vec2 p) const {
-  const std::size_t n = wall_.x.size();
-  auto node = [&](std::size_t i) { return Vec2{wall_.x[i % n], wall_.y[i % n]}; };
-  Nearest best{n, std::numeric_limits<double>::infinity(), {}};
-  auto consider = [&](std::size_t i) {
-    const Vec2 q = nearest_on_segment(p, node(i), node(i + 1));
-    const double d = norm(p - q);
-    if (d < best.distance || (d == best.distance && i < best.segment)) best = {i, d, q};
-  };
-  struct Callback {
-    const b2DynamicTree* tree;
-    decltype(consider)* on_hit;
-    bool QueryCallback(int32 proxy) {
-      (*on_hit)(*static_cast<const std::size_t*>(tree->GetUserData(proxy)));
-      return true;
-    }
-  } callback{&box2d_->tree, &consider};
-  // Grow a box around p until it holds a segment nearer than its half-width: then no segment
-  // outside it can be nearer. Segment 0's distance bounds the answer.
-  const double bound = distance_to_segment(p, node(0), node(1));
-  double r = std::min(2.0 * def_.node_spacing, bound);
-  for (;;) {
-    const double half = (r * (1.0 + 1e-6) + 1e-6) * kBox2DUnitsPerMetre;  // margin for float rounding
-    b2AABB box;
-    box.lowerBound = to_box2d(p) - b2Vec2(static_cast<float>(half), static_cast<float>(half));
-    box.upperBound = to_box2d(p) + b2Vec2(static_cast<float>(half), static_cast<float>(half));
-    box2d_->tree.Query(&callback, box);
-    if (best.segment < n && best.distance <= r) return best;
-    if (r >= bound) break;
-    r = std::min(2.0 * r, bound);
-  }
-  for (std::size_t i = 0; i < n; ++i) consider(i);  // not reached unless float rounding defeats the margin
-  return best;
-}
-
-double RigidLeadingEdge::distance(Vec2 p) const { return nearest(p).distance; }
-
-bool RigidLeadingEdge::inside(Vec2 p) const {
-  bool in = false;
-  const std::size_t n = wall_.x.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const double xi = wall_.x[i], yi = wall_.y[i], xj = wall_.x[j], yj = wall_.y[j];
-    if ((yi > p.y) != (yj > p.y) && p.x < xj + (p.y - yj) * (xi - xj) / (yi - yj)) in = !in;
-  }
-  return in;
-}
-
-Vec2 RigidLeadingEdge::push_out(Vec2 p, double clearance) const {
-  if (!(clearance >= 0.0)) throw std::invalid_argument("RigidLeadingEdge::push_out: clearance must be >= 0 m");
-  const bool in = inside(p);
-  const Nearest best = nearest(p);
-  if (!in && best.distance >= clearance) return p;  // already outside, far enough
-  const std::size_t n = wall_.x.size();
-  // A tie between the two segments at a vertex (p on the corner's bisector, as below a
-  // symmetric apex): neither segment is "the nearest", so go out along the corner's bisector.
-  for (std::size_t other : {(best.segment + n - 1) % n, (best.segment + 1) % n}) {
-    const std::size_t j = (other + 1) % n;
-    const Vec2 q = nearest_on_segment(p, {wall_.x[other], wall_.y[other]}, {wall_.x[j], wall_.y[j]});
-    if (in && std::abs(norm(p - q) - best.distance) <= 1e-12 * std::max(1.0, best.distance)) {
-      const std::size_t v = other == (best.segment + 1) % n ? other : best.segment;  // the shared vertex
-      const Vec2 normal_sum = outward_normal((v + n - 1) % n) + outward_normal(v);
-      const double len = norm(normal_sum);
-      if (len > 0.0) return Vec2{wall_.x[v], wall_.y[v]} + (clearance / len) * normal_sum;
-    }
-  }
-  return best.point + clearance * outward_normal(best.segment);
-}
-
 std::size_t RigidLeadingEdge::recover_penetration(const std::vector<double>& /*x0*/,
                                                   const std::vector<double>& /*y0*/,
                                                   std::vector<double>& x, std::vector<double>& y,
                                                   double clearance) const {
-  // The outline's bounding box rejects almost every particle before the O(nodes) inside test.
-  const auto [x_lo, x_hi] = std::minmax_element(wall_.x.begin(), wall_.x.end());
-  const auto [y_lo, y_hi] = std::minmax_element(wall_.y.begin(), wall_.y.end());
-  std::size_t moved = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const Vec2 p{x[i], y[i]};
-    if (p.x < *x_lo || p.x > *x_hi || p.y < *y_lo || p.y > *y_hi || !inside(p)) continue;
-    const Vec2 q = push_out(p, clearance);
-    x[i] = q.x, y[i] = q.y;
-    ++moved;
-  }
-  return moved;
+  return outline_.push_out_inside(x, y, clearance);
 }
 
 }  // namespace gannet::structure

@@ -3,12 +3,15 @@
 // (DESIGN.md targets table; REFERENCE.md "Pseudo leading edge").
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "common/vec2.hpp"
 #include "structure/bspline.hpp"
 #include "structure/fixed_target.hpp"
+#include "structure/outline.hpp"
 
 namespace gannet::structure {
 
@@ -20,9 +23,13 @@ struct RigidLeadingEdgeDef {
   double node_spacing = 0.0;              ///< target wall-node spacing along the arc, m (> 2 b2_linearSlop in Box2D units)
 };
 
+/// The first problem of a leading edge's definition (a nose too short for its degree, no apex,
+/// a spacing under Box2D's scale, an outline that encloses no area), or nullopt.
+std::optional<DefProblem> check(const RigidLeadingEdgeDef& def);
+
 class RigidLeadingEdge final : public FixedTarget {
  public:
-  /// @pre a valid B-spline nose with a horizontal tangent, node_spacing large enough for Box2D (else std::invalid_argument).
+  /// @pre check(def) finds nothing (else std::invalid_argument).
   explicit RigidLeadingEdge(const RigidLeadingEdgeDef& def);
   ~RigidLeadingEdge() override;
 
@@ -38,26 +45,26 @@ class RigidLeadingEdge final : public FixedTarget {
   const BSpline& nose() const { return nose_; }
   /// The total moment of the last loads about the apex, N m/m (counter-clockwise positive).
   double moment() const { return moment_; }
-  /// Distance from p (m) to the wall polyline, m; candidates from a b2DynamicTree, distances in double.
-  double distance(Vec2 p) const;
-  /// Whether p (m) lies inside the closed wall polyline (ray crossing, in double).
-  bool inside(Vec2 p) const;
-  /// p (m) moved to the outside of the wall, at clearance (m, >= 0) from the nearest segment along its outward normal.
-  Vec2 push_out(Vec2 p, double clearance) const;
-  /// A point that ends the step inside the outline (or was there; the x0 are unused: a closed
-  /// outline has an inside) goes out by push_out().
+  /// The closed wall polyline, m.
+  const Outline& outline() const { return outline_; }
+  /// Distance from p (m) to the wall polyline, m.
+  double distance(Vec2 p) const { return outline_.distance(p); }
+  /// Whether p (m) lies inside the closed wall polyline.
+  bool inside(Vec2 p) const { return outline_.contains(p); }
+  /// p (m) moved to the outside of the wall, clearance (m, >= 0) off it (Outline::push_out).
+  Vec2 push_out(Vec2 p, double clearance) const { return outline_.push_out(p, clearance); }
+  /// A point that ends the step inside the outline (the x0 are unused: a closed outline has an
+  /// inside) goes out by push_out().
   std::size_t recover_penetration(const std::vector<double>& x0, const std::vector<double>& y0,
                                   std::vector<double>& x, std::vector<double>& y,
                                   double clearance) const override;
 
  private:
-  struct Nearest {
-    std::size_t segment;  // wall segment i: node i -> node i+1 (mod n)
-    double distance;      // m
-    Vec2 point;           // nearest point on it, m
-  };
-  Nearest nearest(Vec2 p) const;
-  Vec2 outward_normal(std::size_t segment) const;
+  friend std::optional<DefProblem> check(const RigidLeadingEdgeDef& def);
+  struct Geometry;
+  static std::variant<Geometry, DefProblem> geometry_of(const RigidLeadingEdgeDef& def);
+  static Geometry checked_geometry(const RigidLeadingEdgeDef& def);
+  RigidLeadingEdge(const RigidLeadingEdgeDef& def, const Geometry& geometry);
 
   struct Box2D;
   RigidLeadingEdgeDef def_;
@@ -65,6 +72,7 @@ class RigidLeadingEdge final : public FixedTarget {
   double u_apex_ = 0.5;
   Vec2 apex_;
   double moment_ = 0.0;   ///< about the apex, N m/m
+  Outline outline_;       ///< the wall nodes, clockwise, closed
   std::unique_ptr<Box2D> box2d_;
 };
 

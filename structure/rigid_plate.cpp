@@ -1,7 +1,8 @@
 #include "structure/rigid_plate.hpp"
 
 #include <box2d/b2_collision.h>
-#include <box2d/b2_distance.h>
+
+#include <fmt/format.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -16,12 +17,24 @@ struct RigidPlate::Box2D {
   b2EdgeShape edge;
 };
 
+std::optional<DefProblem> check(const RigidPlateDef& def) {
+  for (const auto& [field, p] : {std::pair{"start", def.start}, std::pair{"end", def.end}})
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      return DefProblem{field, fmt::format("must be finite, not [{}, {}] m", p.x, p.y), "Give the plate's ends in m"};
+  if (def.start.x == def.end.x && def.start.y == def.end.y)
+    return DefProblem{"end", "is the same point as start", "Give the plate two distinct ends"};
+  if (!(def.node_spacing > 0.0) || !std::isfinite(def.node_spacing))
+    return DefProblem{"node_spacing", fmt::format("must be a finite number > 0 m, not {}", def.node_spacing),
+                      "Set node_spacing in m, e.g. node_spacing = 1.0e-3"};
+  return std::nullopt;
+}
+
 RigidPlate::RigidPlate(const RigidPlateDef& def)
     : FixedTarget(def.name), def_(def), box2d_(std::make_unique<Box2D>()) {
+  if (const auto problem = check(def)) throw_invalid("RigidPlate '" + def.name + "'", *problem);
+  outline_ = Outline({def.start, def.end}, false);
   const Vec2 along = def.end - def.start;
   const double length = norm(along);
-  if (!(length > 0.0) || !(def.node_spacing > 0.0))
-    throw std::invalid_argument("RigidPlate: needs start != end and node_spacing > 0");
   // Nodes at the centre and at spacing length/(2K) ~ node_spacing, so both ends are nodes too.
   const long half = std::max(1L, std::lround(0.5 * length / def.node_spacing));
   const long count = 2 * half + 1;
@@ -42,22 +55,6 @@ RigidPlate::RigidPlate(const RigidPlateDef& def)
 }
 
 RigidPlate::~RigidPlate() = default;
-
-double RigidPlate::distance(Vec2 p) const {
-  b2CircleShape point;
-  point.m_radius = 0.0f;
-  b2DistanceInput input;
-  input.proxyA.Set(&box2d_->edge, 0);
-  input.proxyB.Set(&point, 0);
-  input.transformA = box2d_->body->GetTransform();
-  input.transformB.Set(to_box2d(p), 0.0f);
-  input.useRadii = false;
-  b2SimplexCache cache;
-  cache.count = 0;
-  b2DistanceOutput output;
-  b2Distance(&output, &cache, &input);
-  return static_cast<double>(output.distance) / kBox2DUnitsPerMetre;
-}
 
 std::size_t RigidPlate::recover_penetration(const std::vector<double>& x0, const std::vector<double>& y0,
                                             std::vector<double>& x, std::vector<double>& y,

@@ -2,10 +2,12 @@
 // A fixed straight wall on a Box2D static body (DESIGN.md targets table).
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "common/vec2.hpp"
 #include "structure/fixed_target.hpp"
+#include "structure/outline.hpp"
 
 namespace gannet::structure {
 
@@ -16,14 +18,19 @@ struct RigidPlateDef {
   double node_spacing = 0.0;  ///< target wall-node spacing, m (> 0); a node sits at the centre
 };
 
+/// The first problem of a plate's definition (equal or non-finite ends, a spacing <= 0), or nullopt.
+std::optional<DefProblem> check(const RigidPlateDef& def);
+
 class RigidPlate final : public FixedTarget {
  public:
-  /// @pre start != end and node_spacing > 0.
+  /// @pre check(def) finds nothing (else std::invalid_argument).
   explicit RigidPlate(const RigidPlateDef& def);
   ~RigidPlate() override;
 
-  /// Distance from p to the plate, m, by Box2D's distance query on the plate's edge shape.
-  double distance(Vec2 p) const;
+  /// The plate as a segment, start -> end.
+  const Outline& outline() const { return outline_; }
+  /// Distance from p (m) to the plate, m.
+  double distance(Vec2 p) const { return outline_.distance(p); }
   /// A point whose path x0 -> x crosses the plate (Box2D's ray cast on the edge shape) goes
   /// back to where it crossed, `clearance` off the plate on the side it came from.
   std::size_t recover_penetration(const std::vector<double>& x0, const std::vector<double>& y0,
@@ -33,6 +40,7 @@ class RigidPlate final : public FixedTarget {
  private:
   struct Box2D;
   RigidPlateDef def_;
+  Outline outline_;
   std::unique_ptr<Box2D> box2d_;
 };
 

@@ -4,8 +4,11 @@
 // wall into fluid::WallNodes and hands the loads back.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "common/vec2.hpp"
 
 namespace gannet::structure {
 
@@ -15,6 +18,27 @@ struct WallGeometry {
   std::vector<double> vx, vy;  ///< node velocities at t^{n+1}, m/s
   bool closed = false;         ///< the last node joins the first
 };
+
+/// What is wrong with a target's definition (its *Def struct), as its check() finds it.
+struct DefProblem {
+  std::string field;    ///< the field, named as in the case file ("node_spacing"); empty: the whole target
+  std::string problem;  ///< what is wrong, phrased to follow the field's name ("must be > 0 m, not -1")
+  std::string fix;      ///< how to fix it, one sentence
+};
+
+/// A point that a moving target follows: history columns <target>.<name>.ux and .uy.
+struct MonitorDef {
+  std::string name;  ///< non-empty, without dots, unique within its target
+  Vec2 at;           ///< the point at rest, m (a rigid body's attached point; a beam's nearest axis point)
+};
+
+/// The first problem of a target's monitors (an empty, dotted or repeated name, a non-finite
+/// point), reported as field "monitor", or nullopt.
+std::optional<DefProblem> check_monitors(const std::vector<MonitorDef>& monitors);
+
+/// Throws std::invalid_argument "<who>: <field> <problem>" for a constructor given a definition
+/// that its check() rejects.
+[[noreturn]] void throw_invalid(const std::string& who, const DefProblem& problem);
 
 /// One quantity a target reports for history.csv, e.g. {"fx", N/m}.
 struct Reported {

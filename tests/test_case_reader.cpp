@@ -16,6 +16,9 @@
 
 #include "cases/case_reader.hpp"
 #include "cases/default_case.hpp"
+#include "cases/target_registry.hpp"
+#include "structure/rigid_leading_edge.hpp"
+#include "structure/rigid_plate.hpp"
 
 namespace gannet::cases {
 namespace {
@@ -358,7 +361,7 @@ TEST_F(CaseReader, JetCaseResolves) {
   EXPECT_LT(rel_diff(def.fluid.domain.lo.x, -0.3), 1e-12);
   EXPECT_LT(rel_diff(def.fluid.domain.hi.y, 0.301), 1e-12);
   ASSERT_EQ(def.targets.size(), 1u);
-  EXPECT_EQ(*def.targets[0].node_spacing, 1.0e-3);
+  EXPECT_EQ(def.targets[0].as<structure::RigidPlateDef>().node_spacing, 1.0e-3);
   ASSERT_EQ(def.probes.size(), 2u);
   EXPECT_EQ(def.probes[1].type, "line");
   EXPECT_EQ(def.probes[1].times, std::vector<double>{0.0051});
@@ -415,6 +418,13 @@ TEST_F(CaseReader, NameDefaultsToFileStem) {
   EXPECT_EQ(read_case_string(text, "<text>", {}).name, "default");
 }
 
+/// A target's keys as its registration writes them.
+std::string target_text(const TargetDef& t) {
+  TomlWriter w;
+  find_target_type(t.type)->write(t.def, w);
+  return w.text();
+}
+
 void expect_same(const CaseDef& a, const CaseDef& b) {
   auto same_vec = [](Vec2 u, Vec2 v) { return u.x == v.x && u.y == v.y; };
   EXPECT_EQ(a.name, b.name);
@@ -458,16 +468,9 @@ void expect_same(const CaseDef& a, const CaseDef& b) {
   for (std::size_t i = 0; i < a.targets.size(); ++i) {
     EXPECT_EQ(a.targets[i].name, b.targets[i].name);
     EXPECT_EQ(a.targets[i].type, b.targets[i].type);
-    EXPECT_TRUE(same_vec(a.targets[i].start, b.targets[i].start));
-    EXPECT_TRUE(same_vec(a.targets[i].end, b.targets[i].end));
-    EXPECT_EQ(a.targets[i].node_spacing, b.targets[i].node_spacing);
-    EXPECT_EQ(a.targets[i].degree, b.targets[i].degree);
-    ASSERT_EQ(a.targets[i].nose.size(), b.targets[i].nose.size());
-    for (std::size_t k = 0; k < a.targets[i].nose.size(); ++k)
-      EXPECT_TRUE(same_vec(a.targets[i].nose[k], b.targets[i].nose[k]));
-    ASSERT_EQ(a.targets[i].straight.size(), b.targets[i].straight.size());
-    for (std::size_t k = 0; k < a.targets[i].straight.size(); ++k)
-      EXPECT_TRUE(same_vec(a.targets[i].straight[k], b.targets[i].straight[k]));
+    // Every field of the type's definition, as its registration writes it (shortest round-trip
+    // numbers, so equal text is equal values).
+    EXPECT_EQ(target_text(a.targets[i]), target_text(b.targets[i]));
   }
   ASSERT_EQ(a.probes.size(), b.probes.size());
   for (std::size_t i = 0; i < a.probes.size(); ++i) {
@@ -561,14 +564,15 @@ TEST_F(CaseReader, LeadingEdgeCaseReadsAndResolves) {
   const TargetDef& t = def.targets[0];
   EXPECT_EQ(t.name, "edge");
   EXPECT_EQ(t.type, "rigid_leading_edge");
-  EXPECT_EQ(t.degree, 2);
-  ASSERT_EQ(t.nose.size(), 3u);
-  EXPECT_EQ(t.nose[0].x, -0.040);
-  EXPECT_EQ(t.nose[1].y, 0.100);
-  EXPECT_EQ(t.nose[2].x, 0.040);
-  ASSERT_EQ(t.straight.size(), 1u);
-  EXPECT_EQ(t.straight[0].y, -0.300);
-  EXPECT_EQ(*t.node_spacing, 6.0e-3);
+  const auto& edge = t.as<structure::RigidLeadingEdgeDef>();
+  EXPECT_EQ(edge.degree, 2);
+  ASSERT_EQ(edge.nose_control_points.size(), 3u);
+  EXPECT_EQ(edge.nose_control_points[0].x, -0.040);
+  EXPECT_EQ(edge.nose_control_points[1].y, 0.100);
+  EXPECT_EQ(edge.nose_control_points[2].x, 0.040);
+  ASSERT_EQ(edge.straight_points.size(), 1u);
+  EXPECT_EQ(edge.straight_points[0].y, -0.300);
+  EXPECT_EQ(edge.node_spacing, 6.0e-3);
   EXPECT_LT(rel_diff(*def.time.dt, 6.0e-3 / 300.0), 1e-12);
   EXPECT_EQ(*def.time.end, 0.004);
   // The auto domain holds the whole outline, down to D = (0, -0.3) m.
@@ -612,19 +616,20 @@ TEST_F(CaseReader, LeadingEdgeDegreeZeroIsAnError) {
 }
 
 TEST_F(CaseReader, LeadingEdgeWithoutApexIsAnError) {
-  // A straight nose has no point with a horizontal tangent: the constructor's
-  // std::invalid_argument becomes an InputError at the target's table.
+  // A straight nose has no point with a horizontal tangent: the leading edge's check() names
+  // the field, and the reader puts it at the nose's line.
   const std::string m = error_of(
       edge_with_line(kEdgeNoseLine, "nose = [[-0.040, -0.100], [0.0, -0.050], [0.040, 0.0]]"));
-  expect_located(m, kEdgeTargetLine, "target.edge.nose");
+  expect_located(m, kEdgeNoseLine, "target.edge.nose");
   EXPECT_TRUE(contains(m, "no apex"));
 }
 
 TEST_F(CaseReader, LeadingEdgeTinyNodeSpacingIsAnError) {
-  // Below 2 b2_linearSlop at Box2D's scale: an InputError at the target's table.
+  // Below 2 b2_linearSlop at Box2D's scale: an InputError at node_spacing's line, the one after
+  // straight's.
   const std::string m =
       error_of(edge_with_line(kEdgeStraightLine, "straight = [[0.0, -0.300]]\nnode_spacing = 1e-9"));
-  expect_located(m, kEdgeTargetLine, "target.edge.node_spacing");
+  expect_located(m, kEdgeStraightLine + 1, "target.edge.node_spacing");
 }
 
 TEST_F(CaseReader, LeadingEdgeKeysOfAPlateAreAnError) {

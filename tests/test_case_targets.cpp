@@ -160,11 +160,11 @@ TEST_F(CaseTargets, RigidBodyCaseBuildsAHingedFlap) {
   ASSERT_EQ(def.targets.size(), 1u);
   const TargetDef& t = def.targets[0];
   EXPECT_EQ(t.type, "rigid_body");
-  EXPECT_EQ(t.mount, "hinged");
-  ASSERT_TRUE(t.gravity.has_value());  // the default: the fluid's gravity
-  EXPECT_EQ(t.gravity->y, -9.81);
-  ASSERT_EQ(t.monitors.size(), 1u);
-  EXPECT_EQ(t.monitors[0].name, "tip");
+  const auto& body = t.as<structure::RigidBodyDef>();
+  EXPECT_EQ(body.mount, "hinged");
+  EXPECT_EQ(body.gravity.y, -9.81);  // the default: the fluid's gravity
+  ASSERT_EQ(body.monitors.size(), 1u);
+  EXPECT_EQ(body.monitors[0].name, "tip");
 
   const auto sim = build_simulation(def);
   ASSERT_EQ(sim->targets().size(), 1u);
@@ -215,7 +215,7 @@ TEST_F(CaseTargets, ToTomlRoundTripsMovingTargets) {
                 kStiffnessLine, "lock_x = true"),
       kSizeLine, "size = [0.1, 0.01]");
   const CaseDef def = read(springs);
-  EXPECT_EQ(def.targets[0].mount, "springs");
+  EXPECT_EQ(def.targets[0].as<structure::RigidBodyDef>().mount, "springs");
   EXPECT_EQ(body_of(resolve_case(read_case_string(to_toml(def), "<resolved>", {}))), body_of(def));
   EXPECT_NO_THROW(build_simulation(def));
 }

@@ -646,8 +646,8 @@ TEST(ElasticBeam, BadParametersThrowNamingTheParameter) {
        [](ElasticBeamDef& d) {
          d.gravity = {0.0, NAN};
        }},
-      {"monitors[0].name", [](ElasticBeamDef& d) { d.monitors[0].name = "a.b"; }},
-      {"monitors[1].name", [](ElasticBeamDef& d) { d.monitors[1].name = d.monitors[0].name; }},
+      {"monitor", [](ElasticBeamDef& d) { d.monitors[0].name = "a.b"; }},
+      {"monitor", [](ElasticBeamDef& d) { d.monitors[1].name = d.monitors[0].name; }},
       {"relative_tolerance", [](ElasticBeamDef& d) { d.relative_tolerance = 0.0; }},
       {"absolute_tolerance", [](ElasticBeamDef& d) { d.absolute_tolerance = -1e-9; }},
       {"max_steps", [](ElasticBeamDef& d) { d.max_steps = 0; }},

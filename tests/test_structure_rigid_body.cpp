@@ -488,7 +488,7 @@ TEST(RigidBody, BadParametersNameTheField) {
   expect_bad("kx", [](RigidBodyDef& d) { d.kx = 1.0; });  // not for a hinged flap
   expect_bad("initial_velocity", [](RigidBodyDef& d) { d.initial_velocity = {1.0, 0.0}; });
   expect_bad("monitors", [](RigidBodyDef& d) { d.monitors.push_back({"tip", {0.0, 0.0}}); });
-  expect_bad("monitors", [](RigidBodyDef& d) { d.monitors.push_back({"a.b", {0.0, 0.0}}); });
+  expect_bad("monitor", [](RigidBodyDef& d) { d.monitors.push_back({"a.b", {0.0, 0.0}}); });
   expect_bad("name", [](RigidBodyDef& d) { d.name = ""; });
   expect_bad("outline", [](RigidBodyDef& d) {
     d.shape = "polygon", d.size = {}, d.center = {};
