@@ -27,9 +27,11 @@ Registry& registry() {
 void add_target_type(RegisteredTarget type) {
   Registry& r = registry();
   if (type.name.empty() || find_target_type(type.name) != nullptr)
-    throw std::logic_error("add_target_type: the target type '" + type.name + "' is empty or taken");
+    throw std::logic_error("add_target_type: the target type '" + type.name +
+                           "' is empty or taken");
   if (!type.read || !type.write || !type.check || !type.build)
-    throw std::logic_error("add_target_type '" + type.name + "': read, write, check and build are all needed");
+    throw std::logic_error("add_target_type '" + type.name +
+                           "': read, write, check and build are all needed");
   r.types.push_back(std::move(type));
 }
 
@@ -48,10 +50,19 @@ bool TargetDef::moves() const {
   return t != nullptr && t->moves;
 }
 
+double read_node_spacing(const Scope& s, const TargetContext& context) {
+  return s.number("node_spacing", context.spacing, kPositive, "m", "1.0e-3");
+}
+
+Vec2 read_gravity(const Scope& s, const TargetContext& context) {
+  return s.vec2("gravity", context.gravity, "m/s^2", "[0.0, -9.81]");
+}
+
 std::vector<structure::MonitorDef> read_monitors(const Scope& s) {
   std::vector<structure::MonitorDef> monitors;
-  for (const Scope& m : s.tables("monitor", {"name", "at"}, "monitor",
-                                 "Give a name such as \"tip\"; it names the history columns <target>.<name>.ux, .uy"))
+  for (const Scope& m : s.tables(
+           "monitor", {"name", "at"}, "monitor",
+           "Give a name such as \"tip\"; it names the history columns <target>.<name>.ux, .uy"))
     monitors.push_back({m.name(), m.vec2("at", std::nullopt, "m", "[0.0, 0.0]")});
   return monitors;
 }

@@ -24,17 +24,19 @@ namespace gannet::cases {
 
 /// The fluid's values that a target's defaults come from; the fluid is read first.
 struct TargetContext {
-  double spacing = 0.0;    ///< the fluid's h, m: the default wall-node spacing
-  Vec2 gravity{0.0, 0.0};  ///< the fluid's gravity, m/s^2: the default body force on a target that moves
+  double spacing = 0.0;  ///< the fluid's h, m: the default wall-node spacing
+  Vec2 gravity{0.0,
+               0.0};  ///< the fluid's gravity, m/s^2: the default body force on a target that moves
 };
 
 /// A target type. `Def` is the structure's own definition struct (structure::RigidPlateDef, ...),
 /// defaults in the struct; the case file's [[target]] table holds its fields as keys.
 template <class Def>
 struct TargetType {
-  std::string name;               ///< the `type` of its [[target]] tables, e.g. "rigid_plate"
-  std::vector<std::string> keys;  ///< the keys it takes besides name and type, in the order messages list them
-  bool moves = false;             ///< it moves, so it needs a two-way coupling scheme
+  std::string name;  ///< the `type` of its [[target]] tables, e.g. "rigid_plate"
+  std::vector<std::string>
+      keys;            ///< the keys it takes besides name and type, in the order messages list them
+  bool moves = false;  ///< it moves, so it needs a two-way coupling scheme
   /// Reads its keys, each type- and range-checked by the Scope, into a Def (the `name` is
   /// s.name()); throws InputError through the Scope for what it rejects.
   std::function<Def(const Scope& s, const TargetContext& context)> read;
@@ -68,19 +70,50 @@ void add_target_type(RegisteredTarget type);
 template <class Def>
 void register_target(TargetType<Def> type) {
   if (!type.read || !type.write || !type.check || !type.build)
-    throw std::logic_error("register_target '" + type.name + "': read, write, check and build are all needed");
+    throw std::logic_error("register_target '" + type.name +
+                           "': read, write, check and build are all needed");
   RegisteredTarget r;
   r.name = std::move(type.name);
   r.keys = std::move(type.keys);
   r.moves = type.moves;
-  r.read = [read = std::move(type.read)](const Scope& s, const TargetContext& c) { return std::any(read(s, c)); };
-  r.write = [write = std::move(type.write)](const std::any& d, TomlWriter& w) { write(std::any_cast<const Def&>(d), w); };
-  r.check = [check = std::move(type.check)](const std::any& d) { return check(std::any_cast<const Def&>(d)); };
-  r.build = [build = std::move(type.build)](const std::any& d) { return build(std::any_cast<const Def&>(d)); };
+  r.read = [read = std::move(type.read)](const Scope& s, const TargetContext& c) {
+    return std::any(read(s, c));
+  };
+  r.write = [write = std::move(type.write)](const std::any& d, TomlWriter& w) {
+    write(std::any_cast<const Def&>(d), w);
+  };
+  r.check = [check = std::move(type.check)](const std::any& d) {
+    return check(std::any_cast<const Def&>(d));
+  };
+  r.build = [build = std::move(type.build)](const std::any& d) {
+    return build(std::any_cast<const Def&>(d));
+  };
   if (type.outline)
-    r.outline = [outline = std::move(type.outline)](const std::any& d) { return outline(std::any_cast<const Def&>(d)); };
+    r.outline = [outline = std::move(type.outline)](const std::any& d) {
+      return outline(std::any_cast<const Def&>(d));
+    };
   add_target_type(std::move(r));
 }
+
+/// A TargetType named `name` with its keys, whose check is the structure's check(const Def&)
+/// and whose build constructs a T from the Def; read and write are left to the caller.
+template <class T, class Def>
+TargetType<Def> target_type(std::string name, std::vector<std::string> keys, bool moves = false) {
+  TargetType<Def> t;
+  t.name = std::move(name);
+  t.keys = std::move(keys);
+  t.moves = moves;
+  t.check = [](const Def& d) {
+    return check(d);
+  };  // the structure's, found by argument-dependent lookup
+  t.build = [](const Def& d) { return std::make_unique<T>(d); };
+  return t;
+}
+
+/// The key node_spacing (m), by default the fluid's spacing h.
+double read_node_spacing(const Scope& s, const TargetContext& context);
+/// The key gravity (m/s^2) of a target that moves, by default the fluid's gravity.
+Vec2 read_gravity(const Scope& s, const TargetContext& context);
 
 /// Every registered type: gannet's own (cases/targets/*.cpp, in file-name order), then those
 /// registered from outside, in order.

@@ -151,8 +151,8 @@ void Scope::missing(std::string_view key, std::string_view example, std::string_
             fmt::format("Add {} = {} to {}", key, example, header_));
 }
 
-double Scope::number(std::string_view key, std::optional<double> fallback, Range r, std::string_view unit,
-                     std::string_view example) const {
+double Scope::number(std::string_view key, std::optional<double> fallback, Range r,
+                     std::string_view unit, std::string_view example) const {
   const toml::node* n = nodes_->get(key);
   if (n == nullptr) {
     if (fallback) return *fallback;
@@ -160,7 +160,8 @@ double Scope::number(std::string_view key, std::optional<double> fallback, Range
   }
   const std::optional<double> v = as_double(*n);
   if (!v || !r.contains(*v))
-    fail_node(source_, n, dotted(key), fmt::format("must be {}{}, not {}", r.describe(), in_unit(unit), show_node(*n)),
+    fail_node(source_, n, dotted(key),
+              fmt::format("must be {}{}, not {}", r.describe(), in_unit(unit), show_node(*n)),
               fmt::format("Set {} to {}, e.g. {} = {}", key, r.describe(), key, example));
   return *v;
 }
@@ -171,9 +172,10 @@ std::optional<double> Scope::number_or_auto(std::string_view key, Range r, std::
   if (n == nullptr || n->value<std::string_view>() == "auto") return std::nullopt;
   const std::optional<double> v = as_double(*n);
   if (!v || !r.contains(*v))
-    fail_node(source_, n, dotted(key),
-              fmt::format("must be {}{} or \"auto\", not {}", r.describe(), in_unit(unit), show_node(*n)),
-              fmt::format("Set {} to {}, e.g. {} = {}, or to \"auto\"", key, r.describe(), key, example));
+    fail_node(
+        source_, n, dotted(key),
+        fmt::format("must be {}{} or \"auto\", not {}", r.describe(), in_unit(unit), show_node(*n)),
+        fmt::format("Set {} to {}, e.g. {} = {}, or to \"auto\"", key, r.describe(), key, example));
   return v;
 }
 
@@ -182,7 +184,8 @@ int Scope::integer(std::string_view key, int fallback, int lo, std::string_view 
   if (n == nullptr) return fallback;
   const auto* i = n->as_integer();
   if (i == nullptr || i->get() < lo || i->get() > INT_MAX)
-    fail_node(source_, n, dotted(key), fmt::format("must be an integer >= {}, not {}", lo, show_node(*n)),
+    fail_node(source_, n, dotted(key),
+              fmt::format("must be an integer >= {}, not {}", lo, show_node(*n)),
               fmt::format("Set e.g. {} = {}", key, example));
   return static_cast<int>(i->get());
 }
@@ -232,7 +235,8 @@ Vec2 Scope::vec2(std::string_view key, std::optional<Vec2> fallback, std::string
   }
   const std::optional<Vec2> v = as_point(n);
   if (!v)
-    fail_node(source_, n, dotted(key), fmt::format("must be an array of 2 numbers{}, not {}", in_unit(unit), show_node(*n)),
+    fail_node(source_, n, dotted(key),
+              fmt::format("must be an array of 2 numbers{}, not {}", in_unit(unit), show_node(*n)),
               fmt::format("Write it as {} = {}", key, example));
   return *v;
 }
@@ -246,16 +250,18 @@ std::vector<Vec2> Scope::points(std::string_view key, std::size_t min_count, std
   }
   const toml::array* a = n->as_array();
   if (a == nullptr)
-    fail_node(source_, n, dotted(key),
-              fmt::format("must be an array of points [x, y]{}, not {}", in_unit(unit), show_node(*n)),
-              fmt::format("Write it as {} = {}", key, example));
+    fail_node(
+        source_, n, dotted(key),
+        fmt::format("must be an array of points [x, y]{}, not {}", in_unit(unit), show_node(*n)),
+        fmt::format("Write it as {} = {}", key, example));
   std::vector<Vec2> out;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::node& e = *a->get(i);
     const std::optional<Vec2> p = as_point(&e);
     if (!p)
       fail_node(source_, &e, dotted(key),
-                fmt::format("point {} must be an array of 2 numbers{}, not {}", i + 1, in_unit(unit), show_node(e)),
+                fmt::format("point {} must be an array of 2 numbers{}, not {}", i + 1,
+                            in_unit(unit), show_node(e)),
                 fmt::format("Write each point as [x, y], e.g. {} = {}", key, example));
     out.push_back(*p);
   }
@@ -293,17 +299,18 @@ bool Scope::is_auto(std::string_view key) const {
   return n != nullptr && n->value<std::string_view>() == "auto";
 }
 
-std::vector<Scope> Scope::tables(std::string_view key, const std::vector<std::string>& allowed, std::string_view what,
-                                 std::string_view name_use) const {
+std::vector<Scope> Scope::tables(std::string_view key, const std::vector<std::string>& allowed,
+                                 std::string_view what, std::string_view name_use) const {
   std::vector<Scope> out;
   const toml::node* n = nodes_->get(key);
   if (n == nullptr) return out;
   const std::string parent = prefix_.substr(0, prefix_.find('.'));
   const std::string header = fmt::format("[[{}.{}]]", parent, key);
   if (!n->is_array_of_tables())
-    fail_node(source_, n, dotted(key), fmt::format("must be an array of tables {}, not {}", header, show_node(*n)),
-              fmt::format("Write each {} in its own {} section after its [[{}]], with {}", what, header, parent,
-                          fmt::join(allowed, " and ")));
+    fail_node(source_, n, dotted(key),
+              fmt::format("must be an array of tables {}, not {}", header, show_node(*n)),
+              fmt::format("Write each {} in its own {} section after its [[{}]], with {}", what,
+                          header, parent, fmt::join(allowed, " and ")));
   std::map<std::string, int> lines;
   const toml::array& array = *n->as_array();
   for (std::size_t i = 0; i < array.size(); ++i) {
@@ -312,19 +319,24 @@ std::vector<Scope> Scope::tables(std::string_view key, const std::vector<std::st
     s.nodes_ = std::make_shared<const Nodes>(Nodes{element.as_table(), &element});
     s.source_ = source_;
     s.prefix_ = dotted(fmt::format("{}[{}]", key, i));
-    s.header_ = fmt::format("the {} of {} at line {}", header, header_, location(source_, &element).line);
+    s.header_ =
+        fmt::format("the {} of {} at line {}", header, header_, location(source_, &element).line);
     for (auto&& [k, node] : *element.as_table())
       if (std::find(allowed.begin(), allowed.end(), k.str()) == allowed.end())
         fail_node(source_, &node, s.dotted(k.str()),
-                  fmt::format("unknown key '{}'; the keys of {} are: {}", k.str(), header, fmt::join(allowed, ", ")),
+                  fmt::format("unknown key '{}'; the keys of {} are: {}", k.str(), header,
+                              fmt::join(allowed, ", ")),
                   "Remove it or fix its spelling");
     s.name_ = s.text("name", std::nullopt);
     if (s.name_.empty() || s.name_.find('.') != std::string::npos)
-      s.fail_at("name", fmt::format("must be a non-empty name without dots, not '{}'", s.name_), std::string(name_use));
+      s.fail_at("name", fmt::format("must be a non-empty name without dots, not '{}'", s.name_),
+                std::string(name_use));
     s.prefix_ = dotted(fmt::format("{}.{}", key, s.name_));
     const int line = location(source_, &element).line;
     if (const auto [it, added] = lines.emplace(s.name_, line); !added)
-      s.fail_at("name", fmt::format("'{}' names two {}s of {} (the other at line {})", s.name_, what, header_, it->second),
+      s.fail_at("name",
+                fmt::format("'{}' names two {}s of {} (the other at line {})", s.name_, what,
+                            header_, it->second),
                 fmt::format("Give each {} of a {} a unique name", header, parent));
     out.push_back(std::move(s));
   }
@@ -370,9 +382,10 @@ void CaseDocument::apply_override(const std::string& text, const std::vector<Tab
   }
   const TableSchema* table = find_table(schema, parts[0]);
   if (table == nullptr)
-    throw InputError(where, path,
-                     fmt::format("no such table [{}]; the tables are: {}", parts[0], table_names(schema)),
-                     "Start PATH with one of these tables, e.g. fluid.spacing");
+    throw InputError(
+        where, path,
+        fmt::format("no such table [{}]; the tables are: {}", parts[0], table_names(schema)),
+        "Start PATH with one of these tables, e.g. fluid.spacing");
   const std::size_t depth = table->is_array ? 3 : 2;
   if (parts.size() != depth)
     throw InputError(where, path,
@@ -431,7 +444,8 @@ void CaseDocument::apply_override(const std::string& text, const std::vector<Tab
     if (target == nullptr)
       throw InputError(
           where, path,
-          fmt::format("no {} named '{}'; the {} names are: {}", table->name, parts[1], table->header(),
+          fmt::format("no {} named '{}'; the {} names are: {}", table->name, parts[1],
+                      table->header(),
                       names.empty() ? "(none)" : fmt::format("{}", fmt::join(names, ", "))),
           fmt::format("Use the name of an existing {}", table->header()));
   }
@@ -450,7 +464,8 @@ void CaseDocument::check_tables(const std::vector<TableSchema>& schema) const {
                             table_names(schema)),
                 "Remove it or fix its spelling");
     if (t->is_array && !node.is_array_of_tables())
-      fail_node(source_, &node, std::string(key.str()), fmt::format("must be an array of tables [[{}]]", key.str()),
+      fail_node(source_, &node, std::string(key.str()),
+                fmt::format("must be an array of tables [[{}]]", key.str()),
                 fmt::format("Write each {} in its own [[{}]] section", key.str(), key.str()));
     if (!t->is_array && !node.is_table())
       fail_node(source_, &node, std::string(key.str()),
@@ -460,11 +475,13 @@ void CaseDocument::check_tables(const std::vector<TableSchema>& schema) const {
 }
 
 namespace {
-void check_keys(const std::string& source, const toml::table& table, const std::string& prefix, const TableSchema& t) {
+void check_keys(const std::string& source, const toml::table& table, const std::string& prefix,
+                const TableSchema& t) {
   for (auto&& [key, node] : table)
     if (!t.has_key(key.str()))
       fail_node(source, &node, fmt::format("{}.{}", prefix, key.str()),
-                fmt::format("unknown key '{}'; the keys of {} are: {}", key.str(), t.header(), fmt::join(t.keys, ", ")),
+                fmt::format("unknown key '{}'; the keys of {} are: {}", key.str(), t.header(),
+                            fmt::join(t.keys, ", ")),
                 "Remove it or fix its spelling");
 }
 }  // namespace
@@ -496,10 +513,13 @@ std::vector<Scope> CaseDocument::elements(const TableSchema& schema) const {
     s.name_ = s.text("name", std::nullopt);
     if (s.name_.empty() || s.name_.find('.') != std::string::npos)
       s.fail_at("name", fmt::format("must be a non-empty name without dots, not '{}'", s.name_),
-                fmt::format("Give a name such as \"a\"; it is addressed by --set {}.<name>.<key>", schema.name));
+                fmt::format("Give a name such as \"a\"; it is addressed by --set {}.<name>.<key>",
+                            schema.name));
     s.prefix_ = fmt::format("{}.{}", schema.name, s.name_);
     if (const auto [it, added] = lines.emplace(s.name_, line); !added)
-      s.fail_at("name", fmt::format("'{}' names two [[{}]] (the other at line {})", s.name_, schema.name, it->second),
+      s.fail_at("name",
+                fmt::format("'{}' names two [[{}]] (the other at line {})", s.name_, schema.name,
+                            it->second),
                 fmt::format("Give each [[{}]] a unique name", schema.name));
     s.header_ = fmt::format("[[{}]] '{}'", schema.name, s.name_);
     check_keys(source_, *s.nodes_->table, s.prefix_, schema);

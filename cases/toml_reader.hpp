@@ -67,8 +67,8 @@ class Scope {
 
   // Typed values. `fallback` is the default; std::nullopt makes the key required. `unit` and
   // `example` go into the message of a bad value.
-  double number(std::string_view key, std::optional<double> fallback, Range range, std::string_view unit,
-                std::string_view example) const;
+  double number(std::string_view key, std::optional<double> fallback, Range range,
+                std::string_view unit, std::string_view example) const;
   /// A number, or "auto" (the default) as std::nullopt.
   std::optional<double> number_or_auto(std::string_view key, Range range, std::string_view unit,
                                        std::string_view example) const;
@@ -102,7 +102,8 @@ class Scope {
   /// Throws the InputError at the table itself, its key the prefix.
   [[noreturn]] void fail(std::string problem, std::string fix) const;
   /// Throws "is required but missing from <header>". `detail` follows the header in brackets.
-  [[noreturn]] void missing(std::string_view key, std::string_view example, std::string_view detail = {}) const;
+  [[noreturn]] void missing(std::string_view key, std::string_view example,
+                            std::string_view detail = {}) const;
 
  private:
   friend class CaseDocument;

@@ -45,7 +45,8 @@ void TomlWriter::table(std::string_view header) {
 }
 
 void TomlWriter::line(std::string_view key, const std::string& value, std::string_view comment) {
-  text_ += comment.empty() ? fmt::format("{} = {}\n", key, value) : fmt::format("{} = {}  # {}\n", key, value, comment);
+  text_ += comment.empty() ? fmt::format("{} = {}\n", key, value)
+                           : fmt::format("{} = {}  # {}\n", key, value, comment);
 }
 
 }  // namespace gannet::cases

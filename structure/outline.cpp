@@ -26,7 +26,8 @@ bool segments_touch(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
 
 }  // namespace
 
-Outline::Outline(std::vector<Vec2> points, bool closed) : points_(std::move(points)), closed_(closed) {
+Outline::Outline(std::vector<Vec2> points, bool closed)
+    : points_(std::move(points)), closed_(closed) {
   if (points_.size() < (closed_ ? 3u : 2u))
     throw std::invalid_argument("Outline: needs at least 2 points, 3 when closed");
 }
@@ -75,7 +76,8 @@ bool Outline::contains(Vec2 p) const {
   const std::size_t n = points_.size();
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
     const Vec2 pi = points_[i], pj = points_[j];
-    if ((pi.y > p.y) != (pj.y > p.y) && p.x < pj.x + (p.y - pj.y) * (pi.x - pj.x) / (pi.y - pj.y)) in = !in;
+    if ((pi.y > p.y) != (pj.y > p.y) && p.x < pj.x + (p.y - pj.y) * (pi.x - pj.x) / (pi.y - pj.y))
+      in = !in;
   }
   return in;
 }
@@ -91,7 +93,8 @@ Outline::Nearest Outline::nearest(Vec2 p) const {
 }
 
 Vec2 Outline::push_out(Vec2 p, double clearance) const {
-  if (!(clearance >= 0.0)) throw std::invalid_argument("Outline::push_out: clearance must be >= 0 m");
+  if (!(clearance >= 0.0))
+    throw std::invalid_argument("Outline::push_out: clearance must be >= 0 m");
   const bool in = contains(p);
   const Nearest best = nearest(p);
   if (!in && best.distance >= clearance) return p;  // outside, far enough
@@ -111,8 +114,10 @@ Vec2 Outline::push_out(Vec2 p, double clearance) const {
   return best.point + clearance * normal(best.segment);
 }
 
-std::size_t Outline::push_out_inside(std::vector<double>& x, std::vector<double>& y, double clearance) const {
-  if (x.size() != y.size()) throw std::invalid_argument("Outline::push_out_inside: needs as many x as y");
+std::size_t Outline::push_out_inside(std::vector<double>& x, std::vector<double>& y,
+                                     double clearance) const {
+  if (x.size() != y.size())
+    throw std::invalid_argument("Outline::push_out_inside: needs as many x as y");
   const Box box = bounds();  // rejects almost every point before the O(points) inside test
   std::size_t moved = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {

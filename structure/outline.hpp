@@ -58,7 +58,8 @@ class Outline {
   Vec2 push_out(Vec2 p, double clearance) const;
   /// Penetration recovery: every point (x[i], y[i]) (m) inside the closed outline goes out by
   /// push_out(); the others stay as they are. Returns how many moved.
-  std::size_t push_out_inside(std::vector<double>& x, std::vector<double>& y, double clearance) const;
+  std::size_t push_out_inside(std::vector<double>& x, std::vector<double>& y,
+                              double clearance) const;
 
  private:
   std::vector<Vec2> points_;

@@ -15,9 +15,10 @@ std::optional<DefProblem> check(const RigidCircleDef& def) {
     return DefProblem{"radius", fmt::format("must be a finite number > 0 m, not {}", def.radius),
                       "Set radius in m, e.g. radius = 0.02"};
   if (!(def.node_spacing > 0.0) || !(def.node_spacing <= def.radius))
-    return DefProblem{"node_spacing",
-                      fmt::format("must be in (0, radius = {} m], not {}", def.radius, def.node_spacing),
-                      "Set node_spacing to at most the radius (it defaults to the fluid spacing h)"};
+    return DefProblem{
+        "node_spacing",
+        fmt::format("must be in (0, radius = {} m], not {}", def.radius, def.node_spacing),
+        "Set node_spacing to at most the radius (it defaults to the fluid spacing h)"};
   return std::nullopt;
 }
 
@@ -32,7 +33,8 @@ RigidCircle::RigidCircle(const RigidCircleDef& def) : FixedTarget(def.name), def
     const double angle = std::numbers::pi * static_cast<double>(k) / static_cast<double>(half);
     const Vec2 offset{def.radius * std::sin(angle), def.radius * std::cos(angle)};
     nodes[static_cast<std::size_t>(k)] = def.center + offset;
-    if (k > 0 && k < half) nodes[static_cast<std::size_t>(count - k)] = def.center + Vec2{-offset.x, offset.y};
+    if (k > 0 && k < half)
+      nodes[static_cast<std::size_t>(count - k)] = def.center + Vec2{-offset.x, offset.y};
   }
   nodes[0].x = nodes[static_cast<std::size_t>(half)].x = def.center.x;  // exactly on the axis
   for (const Vec2 p : nodes) wall_.x.push_back(p.x), wall_.y.push_back(p.y);
@@ -42,7 +44,8 @@ RigidCircle::RigidCircle(const RigidCircleDef& def) : FixedTarget(def.name), def
   outline_ = Outline(std::move(nodes), true);
 }
 
-std::size_t RigidCircle::recover_penetration(const std::vector<double>& /*x0*/, const std::vector<double>& /*y0*/,
+std::size_t RigidCircle::recover_penetration(const std::vector<double>& /*x0*/,
+                                             const std::vector<double>& /*y0*/,
                                              std::vector<double>& x, std::vector<double>& y,
                                              double clearance) const {
   return outline_.push_out_inside(x, y, clearance);

@@ -18,7 +18,8 @@ struct RigidCircleDef {
   double node_spacing = 0.0;  ///< wall-node spacing along the circle, m (> 0, at most R)
 };
 
-/// The first problem of a circle's definition (a radius or spacing <= 0, a spacing over R), or nullopt.
+/// The first problem of a circle's definition (a radius or spacing <= 0, a spacing over R), or
+/// nullopt.
 std::optional<DefProblem> check(const RigidCircleDef& def);
 
 class RigidCircle final : public FixedTarget {

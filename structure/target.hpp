@@ -21,15 +21,17 @@ struct WallGeometry {
 
 /// What is wrong with a target's definition (its *Def struct), as its check() finds it.
 struct DefProblem {
-  std::string field;    ///< the field, named as in the case file ("node_spacing"); empty: the whole target
-  std::string problem;  ///< what is wrong, phrased to follow the field's name ("must be > 0 m, not -1")
-  std::string fix;      ///< how to fix it, one sentence
+  std::string
+      field;  ///< the field, named as in the case file ("node_spacing"); empty: the whole target
+  std::string
+      problem;      ///< what is wrong, phrased to follow the field's name ("must be > 0 m, not -1")
+  std::string fix;  ///< how to fix it, one sentence
 };
 
 /// A point that a moving target follows: history columns <target>.<name>.ux and .uy.
 struct MonitorDef {
   std::string name;  ///< non-empty, without dots, unique within its target
-  Vec2 at;           ///< the point at rest, m (a rigid body's attached point; a beam's nearest axis point)
+  Vec2 at;  ///< the point at rest, m (a rigid body's attached point; a beam's nearest axis point)
 };
 
 /// The first problem of a target's monitors (an empty, dotted or repeated name, a non-finite
@@ -59,9 +61,9 @@ class Target {
   /// back on the fluid side, `clearance` (m) off the wall. (x0, y0) are the points at t^n and
   /// (x, y) at t^{n+1}, corrected in place; the wall is the one of wall(). Returns how many
   /// points were moved.
-  virtual std::size_t recover_penetration(const std::vector<double>& x0, const std::vector<double>& y0,
-                                          std::vector<double>& x, std::vector<double>& y,
-                                          double clearance) const = 0;
+  virtual std::size_t recover_penetration(const std::vector<double>& x0,
+                                          const std::vector<double>& y0, std::vector<double>& x,
+                                          std::vector<double>& y, double clearance) const = 0;
   /// Advances the target from t^n to t^n + dt, s, under the last loads.
   virtual void advance(double dt) = 0;
   /// Saves the state at t^n, for implicit coupling and retries.

@@ -1,5 +1,10 @@
-# One GoogleTest executable per tests/test_*.cpp; each links what it tests.
+# One GoogleTest executable per tests/test_*.cpp; each links what it tests, and the helpers of
+# tests/support/. A file named test_*_slow.cpp holds slow tests: they are labelled `slow`, which
+# scripts/test leaves out (run them with `ctest --test-dir build -L slow`); the others are `unit`.
 include(GoogleTest)
+add_library(gannet_test_support STATIC support/support.cpp)
+target_include_directories(gannet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gannet_test_support PUBLIC GTest::gtest fmt::fmt PRIVATE gannet_warnings)
 file(GLOB GANNET_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src IN LISTS GANNET_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
@@ -16,11 +21,16 @@ foreach(src IN LISTS GANNET_TEST_SOURCES)
   else()
     set(module gannet_cases)
   endif()
-  target_link_libraries(${name} PRIVATE ${module} GTest::gtest_main gannet_warnings)
+  target_link_libraries(${name} PRIVATE ${module} gannet_test_support GTest::gtest_main gannet_warnings)
   target_compile_definitions(${name} PRIVATE
     GANNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GANNET_BINARY="$<TARGET_FILE:gannet>")
   add_dependencies(${name} gannet)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  if(name MATCHES "_slow$")
+    set(label slow)
+  else()
+    set(label unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endforeach()
 
 # test_postproc reads the .vtu/.vtp files back with VTK's own readers.

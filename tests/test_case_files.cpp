@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cases/case_reader.hpp"
+#include "support/support.hpp"
 
 namespace {
 
@@ -50,37 +51,14 @@ std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
   return name;
 }
 
-std::string read_text(const fs::path& p) {
-  std::ostringstream text;
-  text << std::ifstream(p).rdbuf();
-  return text.str();
-}
-
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> parts;
-  std::istringstream in(text);
-  for (std::string part; std::getline(in, part, sep);) parts.push_back(part);
-  return parts;
-}
+using gannet::test::read_text;
+using gannet::test::split;
 
 TEST(CaseFiles, ThereAreCaseFiles) {
   EXPECT_FALSE(case_files().empty()) << "no *.toml in " << GANNET_SOURCE_DIR << "/cases";
 }
 
-class CaseFile : public ::testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / fmt::format("gannet_test_case_files_{}_{}",
-                                                   fs::path(GetParam()).stem().string(),
-                                                   std::random_device{}());
-    fs::create_directories(dir_);
-  }
-  /// The output is kept when the test fails, to be looked at.
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  fs::path dir_;
-};
+class CaseFile : public gannet::test::TempDirTest, public ::testing::WithParamInterface<std::string> {};
 
 TEST_P(CaseFile, RunsTenStepsWithSoundOutput) {
   const fs::path file(GetParam());
@@ -90,13 +68,11 @@ TEST_P(CaseFile, RunsTenStepsWithSoundOutput) {
   ASSERT_TRUE(def.time.dt.has_value());
   const double end = kSteps * *def.time.dt;
 
-  const fs::path out = dir_ / "out", log = dir_ / "gannet.log";
-  const std::string command = fmt::format(
-      "'{}' run '{}' --set 'time.end={}' --set output.progress=false --out '{}' > '{}' 2>&1",
-      GANNET_BINARY, file.string(), end, out.string(), log.string());
-  const int status = std::system(command.c_str());
-  ASSERT_TRUE(status != -1 && WIFEXITED(status)) << command << "\ndid not exit normally";
-  ASSERT_EQ(WEXITSTATUS(status), 0) << command << "\n" << read_text(log);
+  const fs::path out = dir_ / "out";
+  const std::string command = fmt::format("'{}' run '{}' --set 'time.end={}' --set output.progress=false --out '{}'",
+                                          GANNET_BINARY, file.string(), end, out.string());
+  const gannet::test::CommandResult r = gannet::test::run_shell(command, dir_ / "gannet.log");
+  ASSERT_EQ(r.code, 0) << command << "\n" << r.output;
 
   for (const char* name : {"case.resolved.toml", "history.csv", "fluid.pvd", "fragments.csv"})
     EXPECT_TRUE(fs::is_regular_file(out / name)) << name << " is missing from " << out;

@@ -17,6 +17,7 @@
 #include "cases/case_reader.hpp"
 #include "cases/default_case.hpp"
 #include "cases/target_registry.hpp"
+#include "support/case_errors.hpp"
 #include "structure/rigid_leading_edge.hpp"
 #include "structure/rigid_plate.hpp"
 
@@ -79,56 +80,25 @@ constexpr int kFluidLine = 5, kDensityLine = 6, kViscosityLine = 7, kSpacingLine
 
 /// kValid with line `n` (1-based) replaced by `text`.
 std::string with_line(int n, const std::string& text) {
-  std::istringstream in(kValid);
-  std::string out, line;
-  for (int i = 1; std::getline(in, line); ++i) out += (i == n ? text : line) + "\n";
-  return out;
+  return test::with_line(kValid, n, text);
 }
 
-::testing::AssertionResult contains(const std::string& message, const std::string& part) {
-  if (message.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "'" << part << "' is not in the message: " << message;
-}
+using test::contains;
+using test::rel_diff;
 
-double rel_diff(double a, double b) {
-  return std::abs(a - b) / std::max(std::abs(b), 1e-300);
-}
-
-class CaseReader : public ::testing::Test {
+class CaseReader : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() /
-           fmt::format("gannet_test_case_reader_{}_{}", test, std::random_device{}());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& text, const std::string& name = "case.toml") const {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path;
-  }
-
   /// The message of the InputError that reading and resolving `text` throws ("" if none).
   std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
     path_ = write(text);
-    try {
-      resolve_case(read_case_file(path_, overrides));
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    ADD_FAILURE() << "no InputError for:\n" << text;
-    return "";
+    return test::case_error(path_, overrides);
   }
 
   /// Checks that `message` names the case file at `line` and the dotted `key`.
   void expect_located(const std::string& message, int line, const std::string& key) const {
-    EXPECT_TRUE(contains(message, fmt::format("{}:{}:", path_.string(), line)));
-    EXPECT_TRUE(contains(message, fmt::format("'{}'", key)));
+    EXPECT_TRUE(test::located(message, path_, line, key));
   }
 
-  fs::path dir_;
   fs::path path_;
 };
 
@@ -549,10 +519,7 @@ constexpr int kEdgeTipLine = 8, kEdgeTargetLine = 13, kEdgeNoseLine = 16, kEdgeD
               kEdgeStraightLine = 18, kEdgeAtLine = 23, kEdgeProbeLine = 20;
 
 std::string edge_with_line(int n, const std::string& text) {
-  std::istringstream in(kEdge);
-  std::string out, line;
-  for (int i = 1; std::getline(in, line); ++i) out += (i == n ? text : line) + "\n";
-  return out;
+  return test::with_line(kEdge, n, text);
 }
 
 TEST_F(CaseReader, LeadingEdgeCaseReadsAndResolves) {

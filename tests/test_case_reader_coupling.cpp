@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cases/case_reader.hpp"
+#include "support/case_errors.hpp"
 #include "cases/scenario.hpp"
 
 namespace gannet::cases {
@@ -54,61 +55,34 @@ constexpr int kCouplingLine = 9, kSchemeLine = 10, kOmegaLine = 11, kToleranceLi
               kIterationsLine = 13, kReuseLine = 14;
 
 std::string with_line(int n, const std::string& text) {
-  std::istringstream in(kCase);
-  std::string out, line;
-  for (int i = 1; std::getline(in, line); ++i) out += (i == n ? text : line) + "\n";
-  return out;
+  return test::with_line(kCase, n, text);
 }
 
 /// kCase without its [coupling] table.
 std::string without_coupling() {
-  std::istringstream in(kCase);
-  std::string out, line;
-  for (int i = 1; std::getline(in, line); ++i)
-    out += (i >= kCouplingLine && i <= kReuseLine ? "" : line) + "\n";
-  return out;
+  return test::without_lines(kCase, kCouplingLine, kReuseLine);
 }
 
-::testing::AssertionResult contains(const std::string& message, const std::string& part) {
-  if (message.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "'" << part << "' is not in the message: " << message;
-}
+using test::contains;
 
-class CaseReaderCoupling : public ::testing::Test {
+class CaseReaderCoupling : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() /
-           fmt::format("gannet_test_coupling_{}_{}", test, std::random_device{}());
-    fs::create_directories(dir_);
-    path_ = dir_ / "case.toml";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   CaseDef read(const std::string& text, const std::vector<std::string>& overrides = {}) {
-    std::ofstream(path_) << text;
-    return resolve_case(read_case_file(path_, overrides));
+    return resolve_case(read_case_file(path_ = write(text), overrides));
   }
 
   /// The message of the InputError that reading `text` throws ("" if none).
   std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
-    try {
-      read(text, overrides);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    ADD_FAILURE() << "no InputError for:\n" << text;
-    return "";
+    return test::case_error(path_ = write(text), overrides);
   }
 
   /// The message names the case file at `line`, the dotted key, and says how to fix it.
   void expect_located(const std::string& m, int line, const std::string& key) const {
-    EXPECT_TRUE(contains(m, fmt::format("{}:{}:", path_.string(), line)));
-    EXPECT_TRUE(contains(m, fmt::format("'{}'", key)));
+    EXPECT_TRUE(test::located(m, path_, line, key));
     EXPECT_TRUE(contains(m, "Set "));
   }
 
-  fs::path dir_, path_;
+  fs::path path_;
 };
 
 TEST_F(CaseReaderCoupling, DefaultsWithoutTheTable) {

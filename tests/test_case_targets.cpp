@@ -18,6 +18,7 @@
 
 #include "cases/case_reader.hpp"
 #include "cases/scenario.hpp"
+#include "support/case_errors.hpp"
 #include "structure/elastic_beam.hpp"
 #include "structure/rigid_body.hpp"
 
@@ -97,60 +98,25 @@ at = [0.0, -0.002]
 constexpr int kBeamStartLine = 18, kThicknessLine = 20, kPoissonLine = 23, kElementsLine = 25,
               kEndConditionLine = 27;
 
-/// `text` with line `n` (1-based) replaced by `line_text`.
-std::string with_line(const std::string& text, int n, const std::string& line_text) {
-  std::istringstream in(text);
-  std::string out, line;
-  for (int i = 1; std::getline(in, line); ++i) out += (i == n ? line_text : line) + "\n";
-  return out;
-}
+using test::contains;
+using test::with_line;
 
-::testing::AssertionResult contains(const std::string& message, const std::string& part) {
-  if (message.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "'" << part << "' is not in the message: " << message;
-}
-
-class CaseTargets : public ::testing::Test {
+class CaseTargets : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() /
-           fmt::format("gannet_test_case_targets_{}_{}", test, std::random_device{}());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
-  fs::path write(const std::string& text) {
-    path_ = dir_ / "case.toml";
-    std::ofstream(path_) << text;
-    return path_;
-  }
-
-  CaseDef read(const std::string& text) { return resolve_case(read_case_file(write(text), {})); }
+  CaseDef read(const std::string& text) { return resolve_case(read_case_file(path_ = write(text), {})); }
 
   /// The message of the InputError that reading and resolving `text` throws ("" if none).
-  std::string error_of(const std::string& text) {
-    try {
-      read(text);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    ADD_FAILURE() << "no InputError for:\n" << text;
-    return "";
-  }
+  std::string error_of(const std::string& text) { return test::case_error(path_ = write(text)); }
 
   /// Checks that reading `text` fails at `line` of the file, naming `key` and `part`.
   void expect_error(const std::string& text, int line, const std::string& key,
                     const std::string& part) {
     const std::string m = error_of(text);
-    EXPECT_TRUE(contains(m, fmt::format("{}:{}:", path_.string(), line)));
-    EXPECT_TRUE(contains(m, fmt::format("'{}'", key)));
+    EXPECT_TRUE(test::located(m, path_, line, key));
     EXPECT_TRUE(contains(m, part));
   }
 
-  fs::path dir_, path_;
+  fs::path path_;
 };
 
 // ---- Valid cases ----
@@ -296,23 +262,16 @@ TEST_F(CaseTargets, SelfCrossingPolygonIsAnErrorAtOutline) {
 
 // ---- history.csv: gannet run writes every report key ----
 
-std::string read_text(const fs::path& p) {
-  std::ostringstream text;
-  text << std::ifstream(p).rdbuf();
-  return text.str();
-}
-
 TEST_F(CaseTargets, RunWritesTheRigidBodyColumns) {
   const fs::path file = write(kFlap);
   const fs::path out = dir_ / "out", log = dir_ / "gannet.log";
   // dt = h/(3 u0) = 66.7 us: 5 steps.
-  const std::string command =
-      fmt::format("'{}' run '{}' --set time.end=3.3e-4 --set output.progress=false --out '{}' > '{}' 2>&1",
-                  GANNET_BINARY, file.string(), out.string(), log.string());
-  const int status = std::system(command.c_str());
-  ASSERT_TRUE(status != -1 && WIFEXITED(status)) << command;
-  ASSERT_EQ(WEXITSTATUS(status), 0) << command << "\n" << read_text(log);
-  const std::string history = read_text(out / "history.csv");
+  const test::CommandResult r = test::run_shell(
+      fmt::format("'{}' run '{}' --set time.end=3.3e-4 --set output.progress=false --out '{}'", GANNET_BINARY,
+                  file.string(), out.string()),
+      log);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string history = test::read_text(out / "history.csv");
   const std::string header = history.substr(0, history.find('\n'));
   for (const char* column : {",flap.fx,", ",flap.fy,", ",flap.angle,", ",flap.tip.ux,",
                              ",flap.tip.uy,", ",flap.kinetic_energy,"})

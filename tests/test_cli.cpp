@@ -12,50 +12,22 @@
 #include <sstream>
 #include <string>
 
+#include "support/support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;       // the exit code, -1 if gannet did not exit normally
-  std::string output;  // stdout and stderr together
-};
+using gannet::test::contains;
+using Result = gannet::test::CommandResult;
 
-::testing::AssertionResult contains(const std::string& output, const std::string& part) {
-  if (output.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "'" << part << "' is not in the output: " << output;
-}
-
-class Cli : public ::testing::Test {
+class Cli : public gannet::test::TempDirTest {
  protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() /
-           fmt::format("gannet_test_cli_{}_{}", test, std::random_device{}());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   /// Runs `gannet ARGS` (ARGS quoted for the shell by the caller) in the test's folder.
   Result gannet(const std::string& args) const {
-    const fs::path log = dir_ / "output.txt";
-    const std::string command = fmt::format("cd '{}' && '{}' {} > '{}' 2>&1", dir_.string(),
-                                            GANNET_BINARY, args, log.string());
-    const int status = std::system(command.c_str());
-    Result r;
-    if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
-    std::ostringstream text;
-    text << std::ifstream(log).rdbuf();
-    r.output = text.str();
-    return r;
+    return gannet::test::run_shell(fmt::format("cd '{}' && '{}' {}", dir_.string(), GANNET_BINARY, args),
+                                   dir_ / "output.txt");
   }
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-
-  fs::path dir_;
 };
 
 TEST_F(Cli, MissingCaseFileExitsWith2AndNamesIt) {
@@ -67,9 +39,9 @@ TEST_F(Cli, MissingCaseFileExitsWith2AndNamesIt) {
 
 TEST_F(Cli, BadCaseExitsWith2AndNamesFileLineKey) {
   // A negative density at line 3: exit 2, with file, line and key.
-  const fs::path bad = write("bad.toml",
-                             "[fluid]\nspacing = 1.0e-3\ndensity = -5.0\n\n[[body]]\nname = \"b\"\n"
-                             "shape = \"rectangle\"\ncenter = [0, 0]\nsize = [0.01, 0.01]\n");
+  write("[fluid]\nspacing = 1.0e-3\ndensity = -5.0\n\n[[body]]\nname = \"b\"\n"
+        "shape = \"rectangle\"\ncenter = [0, 0]\nsize = [0.01, 0.01]\n",
+        "bad.toml");
   const Result r = gannet("run bad.toml");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "bad.toml:3: 'fluid.density'"));
@@ -85,7 +57,7 @@ TEST_F(Cli, BadSetExitsWith2) {
 TEST_F(Cli, UnwritableOutExitsWith2) {
   // A folder under a regular file cannot be created. The default case is valid, so this fails
   // at the output check, before anything runs.
-  write("somefile", "not a folder\n");
+  write("not a folder\n", "somefile");
   const Result r = gannet(fmt::format("run --out '{}'", (dir_ / "somefile" / "out").string()));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "somefile/out"));

@@ -15,19 +15,14 @@
 #include <vector>
 
 #include "common/atomic_file.hpp"
+#include "support/support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-class AtomicFile : public ::testing::Test {
+class AtomicFile : public gannet::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("gannet_test_atomic_file_{}", std::random_device{}());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   /// The names of the files in the test's folder, sorted, comma-separated.
   std::string listing() const {
@@ -44,7 +39,6 @@ class AtomicFile : public ::testing::Test {
     return text.str();
   }
 
-  fs::path dir_;
 };
 
 TEST_F(AtomicFile, WritesTheContent) {

@@ -31,37 +31,22 @@
 #include "postproc/history.hpp"
 #include "postproc/profile.hpp"
 #include "postproc/vtk_output.hpp"
+#include "support/support.hpp"
 
 namespace fs = std::filesystem;
 using namespace gannet::postproc;
 
 namespace {
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using gannet::test::read_text;
 
 std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
+  return gannet::test::split(text, '\n');
 }
 
-// A fresh, empty folder per test, removed afterwards.
-class PostprocTest : public ::testing::Test {
+// A fresh, empty folder per test.
+class PostprocTest : public gannet::test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("gannet_postproc_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Every file name in the folder, to check that no temporary is left behind.
   std::vector<std::string> listing() const {
@@ -70,8 +55,6 @@ class PostprocTest : public ::testing::Test {
     std::sort(names.begin(), names.end());
     return names;
   }
-
-  fs::path dir_;
 };
 
 // A unit square as two triangles: nodes 0 (0,0), 1 (1,0), 2 (1,1), 3 (0,1), in mm.

@@ -32,7 +32,7 @@ TEST(RigidCircle, WallNodesLieOnTheCircleClockwiseFromTheTop) {
   EXPECT_TRUE(w.closed);
   for (std::size_t i = 0; i < w.x.size(); ++i)
     EXPECT_NEAR(std::hypot(w.x[i] - 0.0, w.y[i] + 0.02), 0.02, 1e-15) << i;  // round-off
-  EXPECT_EQ(w.x[0], 0.0);  // the top, on the axis
+  EXPECT_EQ(w.x[0], 0.0);                                                    // the top, on the axis
   EXPECT_NEAR(w.y[0], 0.0, 1e-17);
   EXPECT_LT(c.outline().signed_area(), 0.0);  // clockwise: the fluid outside is on the left
   // The polygon's area, N/2 R^2 sin(2 pi/N), within 1e-12 relative.

@@ -20,15 +20,16 @@ BeamEnd end_condition(const Scope& s, std::string_view key, BeamEnd fallback) {
 ElasticBeamDef read_elastic_beam(const Scope& s, const TargetContext& context) {
   ElasticBeamDef t;
   t.name = s.name();
-  t.node_spacing = s.number("node_spacing", context.spacing, kPositive, "m", "1.0e-3");
-  t.gravity = s.has("gravity") ? s.vec2("gravity", std::nullopt, "m/s^2", "[0.0, -9.81]") : context.gravity;
+  t.node_spacing = read_node_spacing(s, context);
+  t.gravity = read_gravity(s, context);
   t.monitors = read_monitors(s);
   t.start = s.vec2("start", std::nullopt, "m", "[-0.4, 0.0]");
   t.end = s.vec2("end", std::nullopt, "m", "[0.4, 0.0]");
   t.thickness = s.number("thickness", std::nullopt, kPositive, "m", "0.00635");
   t.density = s.number("density", std::nullopt, kPositive, "kg/m^3", "2700.0");
   t.youngs_modulus = s.number("youngs_modulus", std::nullopt, kPositive, "Pa", "69.0e9");
-  t.poisson_ratio = s.number("poisson_ratio", t.poisson_ratio, Range{-1.0, 0.5, true, true}, "", "0.3");
+  t.poisson_ratio =
+      s.number("poisson_ratio", t.poisson_ratio, Range{-1.0, 0.5, true, true}, "", "0.3");
   t.plane_strain = s.boolean("plane_strain", t.plane_strain);
   t.elements = s.integer("elements", t.elements, 1, "20");
   t.start_condition = end_condition(s, "start_condition", t.start_condition);
@@ -36,7 +37,8 @@ ElasticBeamDef read_elastic_beam(const Scope& s, const TargetContext& context) {
   // The beam alone may float free (its tests do); in a case, something must hold it.
   if (t.start_condition == BeamEnd::free && t.end_condition == BeamEnd::free)
     s.fail_at(s.has("end_condition") ? "end_condition" : "start_condition",
-              "leaves the beam free at both ends: nothing holds it", "Hold one end, e.g. start_condition = \"clamped\"");
+              "leaves the beam free at both ends: nothing holds it",
+              "Hold one end, e.g. start_condition = \"clamped\"");
   t.rayleigh_alpha = s.number("rayleigh_alpha", t.rayleigh_alpha, kNonNegative, "1/s", "0.0");
   t.rayleigh_beta = s.number("rayleigh_beta", t.rayleigh_beta, kNonNegative, "s", "0.0");
   return t;
@@ -63,16 +65,17 @@ void write_elastic_beam(const ElasticBeamDef& t, TomlWriter& w) {
 }  // namespace
 
 void register_elastic_beam() {
-  TargetType<ElasticBeamDef> t;
-  t.name = "elastic_beam";
-  t.keys = {"start", "end", "thickness", "density", "youngs_modulus", "poisson_ratio", "plane_strain",
-            "elements", "start_condition", "end_condition", "rayleigh_alpha", "rayleigh_beta", "gravity",
-            "node_spacing", "monitor"};
-  t.moves = true;
+  // The keys, in the order the messages list them.
+  // clang-format off
+  std::vector<std::string> keys{
+      "start", "end", "thickness", "density", "youngs_modulus", "poisson_ratio", "plane_strain",
+      "elements", "start_condition", "end_condition", "rayleigh_alpha", "rayleigh_beta", "gravity",
+      "node_spacing", "monitor"};
+  // clang-format on
+  auto t =
+      target_type<structure::ElasticBeam, ElasticBeamDef>("elastic_beam", std::move(keys), true);
   t.read = read_elastic_beam;
   t.write = write_elastic_beam;
-  t.check = [](const ElasticBeamDef& d) { return structure::check(d); };
-  t.build = [](const ElasticBeamDef& d) { return std::make_unique<structure::ElasticBeam>(d); };
   register_target(std::move(t));
 }
 

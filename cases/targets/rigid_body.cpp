@@ -18,12 +18,13 @@ using structure::RigidBodyDef;
 RigidBodyDef read_rigid_body(const Scope& s, const TargetContext& context) {
   RigidBodyDef t;
   t.name = s.name();
-  t.node_spacing = s.number("node_spacing", context.spacing, kPositive, "m", "1.0e-3");
-  t.gravity = s.has("gravity") ? s.vec2("gravity", std::nullopt, "m/s^2", "[0.0, -9.81]") : context.gravity;
+  t.node_spacing = read_node_spacing(s, context);
+  t.gravity = read_gravity(s, context);
   t.monitors = read_monitors(s);
   t.mount = s.choice("mount", std::nullopt, {"hinged", "springs", "free"});
   t.shape = s.choice("shape", t.shape, {"rectangle", "polygon"});
-  auto not_for = [&](std::initializer_list<std::string_view> keys, const std::string& what, const std::string& fix) {
+  auto not_for = [&](std::initializer_list<std::string_view> keys, const std::string& what,
+                     const std::string& fix) {
     for (std::string_view key : keys)
       if (s.has(key)) s.fail_at(key, fmt::format("is not used by {}", what), fix);
   };
@@ -45,23 +46,29 @@ RigidBodyDef read_rigid_body(const Scope& s, const TargetContext& context) {
     t.mass = s.number("mass", std::nullopt, kPositive, "kg/m", "8.1");
   else
     t.density = s.number("density", std::nullopt, kPositive, "kg/m^3", "2700.0");
-  if (s.has("inertia")) t.inertia = s.number("inertia", std::nullopt, kPositive, "kg m^2/m", "0.06");
+  if (s.has("inertia"))
+    t.inertia = s.number("inertia", std::nullopt, kPositive, "kg m^2/m", "0.06");
   t.initial_rotation = s.number("initial_rotation", t.initial_rotation, kAnyNumber, "rad", "0.0");
   t.initial_angular_velocity =
       s.number("initial_angular_velocity", t.initial_angular_velocity, kAnyNumber, "rad/s", "0.0");
   const std::string mount = fmt::format("a rigid_body of mount \"{}\"", t.mount);
   if (t.mount == "hinged") {
-    not_for({"kx", "ky", "cx", "cy", "lock_x", "lock_y", "lock_rotation", "initial_displacement", "initial_velocity"},
-            mount + " (it takes hinge, rotational_stiffness, rotational_damping, initial_rotation and "
-                    "initial_angular_velocity)",
+    not_for({"kx", "ky", "cx", "cy", "lock_x", "lock_y", "lock_rotation", "initial_displacement",
+             "initial_velocity"},
+            mount +
+                " (it takes hinge, rotational_stiffness, rotational_damping, initial_rotation and "
+                "initial_angular_velocity)",
             "Remove it, or set mount = \"springs\"");
     t.hinge = s.vec2("hinge", std::nullopt, "m", "[0.0, 0.0]");
   } else {
-    not_for({"hinge"}, mount + " (only a hinged body has a hinge)", "Remove it, or set mount = \"hinged\"");
+    not_for({"hinge"}, mount + " (only a hinged body has a hinge)",
+            "Remove it, or set mount = \"hinged\"");
     if (t.mount == "free")
-      not_for({"rotational_stiffness", "rotational_damping", "kx", "ky", "cx", "cy", "lock_x", "lock_y", "lock_rotation"},
+      not_for({"rotational_stiffness", "rotational_damping", "kx", "ky", "cx", "cy", "lock_x",
+               "lock_y", "lock_rotation"},
               mount + " (no spring holds it)", "Remove it, or set mount = \"springs\"");
-    t.initial_displacement = s.vec2("initial_displacement", t.initial_displacement, "m", "[0.0, 0.0]");
+    t.initial_displacement =
+        s.vec2("initial_displacement", t.initial_displacement, "m", "[0.0, 0.0]");
     t.initial_velocity = s.vec2("initial_velocity", t.initial_velocity, "m/s", "[0.0, 0.0]");
   }
   if (t.mount == "springs") {
@@ -75,7 +82,9 @@ RigidBodyDef read_rigid_body(const Scope& s, const TargetContext& context) {
     for (auto [lock, k, c] : {std::tuple{t.lock_x, "kx", "cx"}, std::tuple{t.lock_y, "ky", "cy"}})
       for (std::string_view key : {k, c})
         if (lock && s.has(key))
-          s.fail_at(key, fmt::format("does not apply: the motion is locked ({} = true)", key[1] == 'x' ? "lock_x" : "lock_y"),
+          s.fail_at(key,
+                    fmt::format("does not apply: the motion is locked ({} = true)",
+                                key[1] == 'x' ? "lock_x" : "lock_y"),
                     "Remove it, or unlock that motion");
     if (t.lock_rotation.value_or(true))
       for (std::string_view key : {"rotational_stiffness", "rotational_damping"})
@@ -84,9 +93,10 @@ RigidBodyDef read_rigid_body(const Scope& s, const TargetContext& context) {
                     "Remove it, or set lock_rotation = false");
   }
   if (t.mount != "free") {
-    t.rotational_stiffness =
-        s.number("rotational_stiffness", t.rotational_stiffness, kNonNegative, "N m/rad per m", "1.0e4");
-    t.rotational_damping = s.number("rotational_damping", t.rotational_damping, kNonNegative, "N m s/rad per m", "1.0");
+    t.rotational_stiffness = s.number("rotational_stiffness", t.rotational_stiffness, kNonNegative,
+                                      "N m/rad per m", "1.0e4");
+    t.rotational_damping = s.number("rotational_damping", t.rotational_damping, kNonNegative,
+                                    "N m s/rad per m", "1.0");
   }
   return t;
 }
@@ -134,17 +144,17 @@ void write_rigid_body(const RigidBodyDef& t, TomlWriter& w) {
 }  // namespace
 
 void register_rigid_body() {
-  TargetType<RigidBodyDef> t;
-  t.name = "rigid_body";
-  t.keys = {"mount", "shape", "center", "size", "angle", "outline", "density", "mass", "inertia", "hinge",
-            "rotational_stiffness", "rotational_damping", "kx", "ky", "cx", "cy", "lock_x", "lock_y", "lock_rotation",
-            "gravity", "node_spacing", "initial_rotation", "initial_displacement", "initial_velocity",
-            "initial_angular_velocity", "monitor"};
-  t.moves = true;
+  // The keys, in the order the messages list them.
+  // clang-format off
+  std::vector<std::string> keys{
+      "mount", "shape", "center", "size", "angle", "outline", "density", "mass", "inertia", "hinge",
+      "rotational_stiffness", "rotational_damping", "kx", "ky", "cx", "cy", "lock_x", "lock_y",
+      "lock_rotation", "gravity", "node_spacing", "initial_rotation", "initial_displacement",
+      "initial_velocity", "initial_angular_velocity", "monitor"};
+  // clang-format on
+  auto t = target_type<structure::RigidBody, RigidBodyDef>("rigid_body", std::move(keys), true);
   t.read = read_rigid_body;
   t.write = write_rigid_body;
-  t.check = [](const RigidBodyDef& d) { return structure::check(d); };
-  t.build = [](const RigidBodyDef& d) { return std::make_unique<structure::RigidBody>(d); };
   register_target(std::move(t));
 }
 

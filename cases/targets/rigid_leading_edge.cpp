@@ -1,22 +1,22 @@
 // The case format's "rigid_leading_edge": a fixed closed outline, a B-spline nose plus straight
 // segments (structure/rigid_leading_edge.hpp).
 
-#include "cases/target_registry.hpp"
 #include "structure/rigid_leading_edge.hpp"
+#include "cases/target_registry.hpp"
 
 namespace gannet::cases {
 
 void register_rigid_leading_edge() {
   using structure::RigidLeadingEdgeDef;
-  TargetType<RigidLeadingEdgeDef> t;
-  t.name = "rigid_leading_edge";
-  t.keys = {"nose", "degree", "straight", "node_spacing"};
+  auto t = target_type<structure::RigidLeadingEdge, RigidLeadingEdgeDef>(
+      "rigid_leading_edge", {"nose", "degree", "straight", "node_spacing"});
   t.read = [](const Scope& s, const TargetContext& context) {
     RigidLeadingEdgeDef d;
     d.name = s.name();
-    d.node_spacing = s.number("node_spacing", context.spacing, kPositive, "m", "1.0e-3");
+    d.node_spacing = read_node_spacing(s, context);
     d.degree = s.integer("degree", d.degree, 1, "2");
-    d.nose_control_points = s.points("nose", 1, "m", "[[-0.040, -0.100], [0.0, 0.100], [0.040, -0.100]]");
+    d.nose_control_points =
+        s.points("nose", 1, "m", "[[-0.040, -0.100], [0.0, 0.100], [0.040, -0.100]]");
     d.straight_points = s.points("straight", 0, "m", "[[0.0, -0.300]]");
     return d;
   };
@@ -26,8 +26,6 @@ void register_rigid_leading_edge() {
     w.line("straight", toml_points(d.straight_points), "m, nose end -> these -> nose start");
     w.line("node_spacing", toml_number(d.node_spacing), "m");
   };
-  t.check = [](const RigidLeadingEdgeDef& d) { return structure::check(d); };
-  t.build = [](const RigidLeadingEdgeDef& d) { return std::make_unique<structure::RigidLeadingEdge>(d); };
   register_target(std::move(t));
 }
 
