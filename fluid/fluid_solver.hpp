@@ -1,27 +1,21 @@
 #pragma once
 // The PFEM fluid: one time step is remesh, solve (Picard on the monolithic PSPG system), loads
-// and move (DESIGN.md steps 2, 3, 4 and 6). It knows the targets only as WallNodes.
+// and move (DESIGN.md steps 2, 3, 4 and 6), each part in its own file: volume_correction,
+// particle_quality, picard, free_slip, wall_loads and move. It knows the targets only as
+// WallNodes.
 
 #include <memory>
 #include <string>
 
 #include "fluid/fluid_def.hpp"
 #include "fluid/mesh.hpp"
+#include "fluid/particle_quality.hpp"  // kWallClearance, which coupling/ reads
 #include "fluid/particles.hpp"
 #include "fluid/wall.hpp"
 
 namespace gannet::fluid {
 
 class LinearSolver;
-
-/// A particle in contact that comes closer to the wall than this (times h), or crosses it, is
-/// removed: its triangles are slivers, and the wall layer around it covers the same fluid.
-inline constexpr double kWallClearance = 0.1;
-/// The same under free slip. Nothing holds the fluid off a free-slip wall: a particle that
-/// rides along it a fraction of h above moves at the sheet's speed, and the wall triangles it
-/// shares with the fluid above it invert within half a step. On the jet at 10 m/s, 69 steps
-/// were retried at a clearance of 0.1 h, 9 at 0.2 h, 2 at 0.3 h and none at 0.4 h.
-inline constexpr double kSlipWallClearance = 0.4;
 
 /// What one step did and what it cost.
 struct StepStats {

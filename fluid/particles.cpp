@@ -1,5 +1,7 @@
 #include "fluid/particles.hpp"
 
+#include <fmt/format.h>
+
 namespace gannet::fluid {
 
 namespace {
@@ -27,5 +29,7 @@ void Particles::permute(const std::vector<std::size_t>& order) {
   reorder(x, order), reorder(y, order), reorder(vx, order), reorder(vy, order);
   reorder(p, order), reorder(volume, order), reorder(dilatation, order), reorder(flags, order), reorder(id, order);
 }
+
+std::string where(double x, double y) { return fmt::format("({:.6g}, {:.6g}) m", x, y); }
 
 }  // namespace gannet::fluid

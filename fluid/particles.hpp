@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace gannet::fluid {
@@ -45,5 +46,8 @@ struct Particles {
   /// Reorders the particles so that new index k holds old index order[k].
   void permute(const std::vector<std::size_t>& order);
 };
+
+/// A position (x, y), m, as messages give it: "(x, y) m", to 6 significant digits.
+std::string where(double x, double y);
 
 }  // namespace gannet::fluid

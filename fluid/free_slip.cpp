@@ -1,0 +1,99 @@
+#include "fluid/free_slip.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gannet::fluid {
+
+std::vector<Vec2> wall_tangents(const WallNodes& w) {
+  std::vector<Vec2> t(w.size(), Vec2{0.0, 0.0});
+  for (const auto& s : w.segments) {
+    Vec2 d{w.x[s[1]] - w.x[s[0]], w.y[s[1]] - w.y[s[0]]};
+    const double len = norm(d);
+    if (len <= 0.0) continue;
+    d = (1.0 / len) * d;
+    t[s[0]] = t[s[0]] + d;
+    t[s[1]] = t[s[1]] + d;
+  }
+  for (auto& v : t) {
+    const double len = norm(v);
+    v = len > 0.0 ? (1.0 / len) * v : Vec2{1.0, 0.0};
+  }
+  return t;
+}
+
+// Free slip: the tangential velocity, relative to the wall, of the fluid that reaches each
+// wall node during the step, at t^n, m/s. A wall node is fixed to the wall, not to the fluid,
+// so its velocity at t^n is not its own last value but that of the fluid upstream of it: the
+// departure point x_j - c dt, on the wall, with c the slip the node had at t^n. On the wall
+// the t^n field is the wall nodes' own last slip, interpolated linearly between the node and
+// its upstream neighbour (second order, as the convected field needs: through the PSPG term
+// (tau/dt)(grad q, u - u^n) an O(h) error here would become an O(1) pressure error). A node
+// that was dry at t^n takes the mean slip of the particles it shares triangles with.
+// `tangents` are those of the walls at t^n, w; `wet` and `last_slip` are the wall nodes' at t^n.
+std::vector<double> departure_slip(const Particles& P, const WallNodes& w,
+                                   const std::vector<char>& wet, const std::vector<double>& last_slip,
+                                   const Mesh& mesh, const std::vector<Vec2>& tangents, double dt) {
+  const std::size_t np = P.size(), nw = w.size();
+  std::vector<double> sum(nw, 0.0), count(nw, 0.0);
+  for (const auto& t : mesh.triangles)
+    for (int a : t) {
+      if (!mesh.is_wall(a)) continue;
+      const std::size_t j = a - np;
+      for (int b : t)
+        if (!mesh.is_wall(b)) {
+          sum[j] += tangents[j].x * (P.vx[b] - w.vx[j]) + tangents[j].y * (P.vy[b] - w.vy[j]);
+          count[j] += 1.0;
+        }
+    }
+  const WallAdjacency adjacency(nw, w.segments);
+  std::vector<double> slip(nw, 0.0);
+  for (std::size_t j = 0; j < nw; ++j) {
+    if (!wet[j]) {
+      slip[j] = count[j] > 0.0 ? sum[j] / count[j] : 0.0;
+      continue;
+    }
+    const double c = last_slip[j];
+    int upstream = -1;
+    double best = 0.0, gap = 0.0;
+    for (int k = adjacency.start[j]; k < adjacency.start[j + 1]; ++k) {
+      const auto& seg = w.segments[static_cast<std::size_t>(adjacency.segment[static_cast<std::size_t>(k)])];
+      const int other = seg[0] == static_cast<int>(j) ? seg[1] : seg[0];
+      const Vec2 d{w.x[other] - w.x[j], w.y[other] - w.y[j]};
+      const double along = -(c >= 0.0 ? 1.0 : -1.0) * dot(d, tangents[j]);
+      if (along > best) best = along, upstream = other, gap = norm(d);
+    }
+    if (upstream < 0 || !wet[upstream]) {
+      slip[j] = c;
+      continue;
+    }
+    const double f = std::min(1.0, std::abs(c) * dt / gap);
+    slip[j] = (1.0 - f) * c + f * last_slip[upstream];
+  }
+  return slip;
+}
+
+void add_departure_slip(NodalFields& fields, std::vector<double>& ux, std::vector<double>& uy,
+                        const Particles& P, const Mesh& mesh, const WallNodes& old_walls,
+                        const WallLoads& old_loads, const std::vector<double>& last_slip,
+                        const std::vector<Vec2>& tangents, double dt) {
+  const std::size_t np = P.size(), nw = old_walls.size();
+  const std::vector<Vec2> old_t = wall_tangents(old_walls);
+  const std::vector<double> c = departure_slip(P, old_walls, old_loads.wet, last_slip, mesh, old_t, dt);
+  for (std::size_t j = 0; j < nw; ++j) {
+    fields.un[np + j] += c[j] * old_t[j].x, fields.vn[np + j] += c[j] * old_t[j].y;
+    ux[np + j] += c[j] * tangents[j].x, uy[np + j] += c[j] * tangents[j].y;
+  }
+}
+
+std::vector<double> end_slip(const WallNodes& walls, const std::vector<Vec2>& tangents,
+                             const std::vector<char>& wet, const std::vector<double>& ux,
+                             const std::vector<double>& uy, std::size_t np) {
+  const std::vector<Vec2>& t = tangents;
+  std::vector<double> slip(walls.size(), 0.0);
+  for (std::size_t j = 0; j < walls.size(); ++j)
+    if (wet[j]) slip[j] = t[j].x * (ux[np + j] - walls.vx[j]) + t[j].y * (uy[np + j] - walls.vy[j]);
+  return slip;
+}
+
+}  // namespace gannet::fluid

@@ -1,0 +1,37 @@
+#pragma once
+// Free slip (FluidDef::wall_condition): the wall nodes take only the wall's normal velocity, and
+// the fluid slides along the wall. The slip a wall node carries from one step to the next is
+// the fluid's tangential velocity relative to the wall there, m/s. Nodes are indexed as in Mesh.
+
+#include <cstddef>
+#include <vector>
+
+#include "common/vec2.hpp"
+#include "fluid/mesh.hpp"
+#include "fluid/particles.hpp"
+#include "fluid/system.hpp"
+#include "fluid/wall.hpp"
+
+namespace gannet::fluid {
+
+/// The unit tangent of the wall at each wall node: the mean of its segments' directions.
+std::vector<Vec2> wall_tangents(const WallNodes& w);
+
+/// Each wall node's slip at t^n, m/s: last_slip at its departure point c dt upstream (dt in s).
+std::vector<double> departure_slip(const Particles& P, const WallNodes& w,
+                                   const std::vector<char>& wet,
+                                   const std::vector<double>& last_slip, const Mesh& mesh,
+                                   const std::vector<Vec2>& tangents, double dt);
+
+/// Adds departure_slip() along the t^n and t^{n+1} tangents to fields' u^n and to (ux, uy), m/s.
+void add_departure_slip(NodalFields& fields, std::vector<double>& ux, std::vector<double>& uy,
+                        const Particles& P, const Mesh& mesh, const WallNodes& old_walls,
+                        const WallLoads& old_loads, const std::vector<double>& last_slip,
+                        const std::vector<Vec2>& tangents, double dt);
+
+/// The slip at the end of the step, m/s: (ux, uy) at wall node np + j less the wall's velocity.
+std::vector<double> end_slip(const WallNodes& walls, const std::vector<Vec2>& tangents,
+                             const std::vector<char>& wet, const std::vector<double>& ux,
+                             const std::vector<double>& uy, std::size_t np);
+
+}  // namespace gannet::fluid
