@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/aitken.hpp"
 #include "common/error.hpp"
 
 namespace gannet::fluid {
@@ -118,7 +119,7 @@ void update_picard(PicardState& it, const Mesh& mesh, const DofMap& dofs,
       num += it.rx_old[n] * dx + it.ry_old[n] * dy;
       den += dx * dx + dy * dy;
     }
-    it.omega = den > 0.0 ? std::clamp(-it.omega * num / den, 0.1, 1.0) : 1.0;
+    it.omega = aitken_factor(it.omega, num, den, AitkenRule{0.1, 1.0, 1.0});  // 1 with no secant
   }
   std::swap(it.rx, it.rx_old), std::swap(it.ry, it.ry_old);
   it.increment = std::sqrt(change2) / std::max(std::sqrt(size2), velocity_floor);
