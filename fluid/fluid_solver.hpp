@@ -9,7 +9,7 @@
 
 #include "fluid/fluid_def.hpp"
 #include "fluid/mesh.hpp"
-#include "fluid/particle_quality.hpp"  // kWallClearance, which coupling/ reads
+#include "fluid/particle_quality.hpp"  // kWallClearance, which the coupling reads
 #include "fluid/particles.hpp"
 #include "fluid/wall.hpp"
 
