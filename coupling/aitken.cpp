@@ -1,7 +1,6 @@
 #include "coupling/aitken.hpp"
 
-#include <cmath>
-
+#include "common/aitken.hpp"
 #include "common/error.hpp"
 
 namespace gannet::coupling {
@@ -28,9 +27,9 @@ InterfaceVector Aitken::next(const InterfaceVector& x, const InterfaceVector& h)
       num += last_residual_[i] * dr;
       den += dr * dr;
     }
-    // Two equal residuals leave no secant: keep the last factor.
-    const double omega = den > 0.0 ? -omega_ * num / den : omega_;
-    if (std::isfinite(omega) && omega != 0.0) omega_ = omega;
+    // Unbounded: a strong added-mass coupling needs factors far under 0.1. Two equal residuals
+    // leave no secant, and the last factor stays.
+    omega_ = aitken_factor(omega_, num, den, AitkenRule{});
   }
   InterfaceVector out(n);
   for (std::size_t i = 0; i < n; ++i) out[i] = x[i] + omega_ * r[i];
