@@ -3,10 +3,6 @@
 
 #include "postproc/render.hpp"
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <fmt/format.h>
 
 #include <vtkActor.h>
@@ -50,6 +46,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/subprocess.hpp"
 #include "postproc/xvfb.hpp"
 
 namespace gannet::postproc {
@@ -227,22 +224,12 @@ struct Box {
   bool empty() const { return !(x0 <= x1); }
 };
 
-/// Runs `argv` (argv[0] a full path) with stdin from /dev/null; returns its exit status, or -1.
+/// Runs `argv` (argv[0] a full path) with stdin from /dev/null and waits for it; returns its exit
+/// status, or -1 when it did not exit normally. Throws SubprocessError when it cannot be started.
 int run_program(const std::vector<std::string>& argv) {
-  const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_RDONLY);
-    if (devnull >= 0) ::dup2(devnull, 0);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execv(args[0], args.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  if (::waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  SpawnOptions io;
+  io.in = Redirect::null();
+  return spawn(argv, io).wait().exit_code;
 }
 
 /// A "nice" scale-bar length (1, 2 or 5 x 10^k m) of at most `max_len` m.

@@ -2,24 +2,21 @@
 
 #include "postproc/xvfb.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/socket.h>
-#include <sys/stat.h>
 #include <sys/un.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 #include <thread>
-#include <vector>
 
 namespace gannet::postproc {
 
@@ -52,22 +49,23 @@ int local_display_number(const std::string& display) {
   return std::atoi(rest.c_str());
 }
 
-}  // namespace
-
-std::string find_on_path(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-    const std::string dir = dirs.substr(start, end - start);
-    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + program;
-    if (::access(candidate.c_str(), X_OK) == 0 && !std::filesystem::is_directory(candidate))
-      return candidate;
-    start = end + 1;
+/// Stops an Xvfb cleanly: SIGTERM, so that it removes its socket and lock file, then SIGKILL
+/// after 2 s. Never throws; a failure is a warning.
+void stop(Child& xvfb) noexcept {
+  try {
+    xvfb.kill(SIGTERM);
+    for (int i = 0; i < 100 && !xvfb.poll(); ++i)  // up to 2 s, then insist
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (xvfb.running()) {
+      xvfb.kill(SIGKILL);
+      xvfb.wait();
+    }
+  } catch (const std::exception& e) {
+    std::cerr << fmt::format("gannet: warning: stopping the private Xvfb: {}\n", e.what());
   }
-  return {};
 }
+
+}  // namespace
 
 ScopedDisplay::ScopedDisplay() {
   if (const char* d = std::getenv("DISPLAY"); d != nullptr) {
@@ -92,79 +90,61 @@ ScopedDisplay::ScopedDisplay() {
         "Install it with: apt-get install xvfb xauth");
   }
 
-  for (int n = 91; n < 91 + 200; ++n) {
-    const std::string socket_path = fmt::format("/tmp/.X11-unix/X{}", n);
-    const std::string lock_path = fmt::format("/tmp/.X{}-lock", n);
-    std::error_code ec;
-    if (std::filesystem::exists(socket_path, ec) || std::filesystem::exists(lock_path, ec))
-      continue;
-
-    const std::string name = fmt::format(":{}", n);
-    const pid_t pid = ::fork();
-    if (pid < 0) throw std::runtime_error(fmt::format("cannot start Xvfb: fork: {}", std::strerror(errno)));
-    if (pid == 0) {
-      // The child: quiet, no stdin, its own process group so a terminal's ^C reaches us first.
-      const int devnull = ::open("/dev/null", O_RDWR);
-      if (devnull >= 0) {
-        ::dup2(devnull, 0);
-        ::dup2(devnull, 1);
-        ::dup2(devnull, 2);
-      }
-      ::setpgid(0, 0);
-      std::vector<const char*> argv{xvfb.c_str(), name.c_str(), "-screen", "0", "1280x1024x24",
-                                    "-nolisten", "tcp", nullptr};
-      ::execv(xvfb.c_str(), const_cast<char* const*>(argv.data()));
-      ::_exit(127);
+  // Quiet, no stdin, its own process group so a terminal's ^C reaches us first. With -displayfd
+  // Xvfb takes the first free display number itself (its lock files make that safe against
+  // other servers starting at the same time) and writes it to fd 1, our pipe, once it is ready.
+  SpawnOptions io;
+  io.in = Redirect::null();
+  io.out = Redirect::pipe();
+  io.err = Redirect::null();
+  io.own_process_group = true;
+  Child child = [&] {
+    try {
+      return spawn({xvfb, "-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"},
+                   io);
+    } catch (const SubprocessError& e) {
+      throw std::runtime_error(fmt::format("cannot start Xvfb: {}", e.what()));
     }
-
-    // Wait up to 5 s for the socket to accept connections, or for the child to give up.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-    bool exited = false;
-    while (std::chrono::steady_clock::now() < deadline) {
-      int status = 0;
-      if (::waitpid(pid, &status, WNOHANG) == pid) {
-        exited = true;
-        break;
-      }
-      if (socket_accepts(n)) {
-        pid_ = pid;
-        display_ = name;
-        ::setenv("DISPLAY", name.c_str(), 1);
-        return;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }();
+  const PipeRead got =
+      read_pipe(child.pipe_fd(1), "Xvfb -displayfd", std::chrono::seconds(5), '\n');
+  child.close_pipe(1);
+  std::string number = got.text;
+  if (!number.empty() && number.back() == '\n') number.pop_back();
+  const bool is_number = !number.empty() && number.size() < 6 &&
+                         std::all_of(number.begin(), number.end(),
+                                     [](unsigned char c) { return std::isdigit(c) != 0; });
+  if (!is_number) {
+    std::string how;
+    if (got.timed_out) {
+      how = "it did not write its display number within 5 s";
+    } else if (got.end_of_file && got.text.empty()) {
+      // It closed the pipe without a word: it is ending. A moment for its status.
+      std::optional<ExitStatus> status;
+      for (int i = 0; i < 50 && !(status = child.poll()); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      how = status ? fmt::format("it ended ({}) before it was ready", status->describe())
+                   : std::string("it closed its -displayfd pipe before it was ready");
+    } else {
+      how = fmt::format("it wrote '{}' to -displayfd instead of a display number", number);
     }
-    if (!exited) {  // alive but silent for 5 s: stop it and report
-      ::kill(pid, SIGTERM);
-      ::waitpid(pid, nullptr, 0);
-      throw std::runtime_error(fmt::format(
-          "Xvfb {} did not accept connections within 5 s (is /tmp/.X11-unix writable?)", name));
-    }
-    // It exited at once: most likely another server took :N meanwhile; try the next number.
+    stop(child);
+    throw std::runtime_error(
+        fmt::format("cannot start Xvfb: {} (is /tmp/.X11-unix writable?)", how));
   }
-  throw std::runtime_error("cannot start Xvfb: no free display number in :91 to :290");
+  display_ = ":" + number;
+  ::setenv("DISPLAY", display_.c_str(), 1);
+  xvfb_.emplace(std::move(child));
 }
 
 ScopedDisplay::~ScopedDisplay() {
-  if (pid_ > 0) {
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 100; ++i) {  // up to 2 s, then insist
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, &status, 0);
-    }
-    if (had_previous_) {
-      ::setenv("DISPLAY", previous_.c_str(), 1);
-    } else {
-      ::unsetenv("DISPLAY");
-    }
+  if (!xvfb_) return;
+  stop(*xvfb_);
+  xvfb_.reset();
+  if (had_previous_) {
+    ::setenv("DISPLAY", previous_.c_str(), 1);
+  } else {
+    ::unsetenv("DISPLAY");
   }
 }
 

@@ -3,18 +3,22 @@
 // without an X server, so a render first makes sure there is one: the caller's DISPLAY when it
 // works, else a private Xvfb that lives as long as this object.
 
+#include <optional>
 #include <string>
-#include <sys/types.h>
+
+#include "common/subprocess.hpp"
 
 namespace gannet::postproc {
 
 /// Makes DISPLAY usable for this process while it lives.
 /// - DISPLAY set and (for a local ":N") its socket accepting connections: it is used as it is.
-/// - Otherwise starts `Xvfb :N -screen 0 1280x1024x24 -nolisten tcp` on the first free N from
-///   91 up, waits (up to 5 s) until /tmp/.X11-unix/XN accepts connections, and sets DISPLAY=:N.
-///   The destructor stops that Xvfb and restores DISPLAY.
+/// - Otherwise starts `Xvfb -displayfd 1 -screen 0 1280x1024x24 -nolisten tcp` in a process
+///   group of its own: Xvfb takes the first free display number N and, once it accepts
+///   connections, writes N to the pipe that is its standard output. After that (up to 5 s) it
+///   sets DISPLAY=:N. The destructor stops that Xvfb (SIGTERM, SIGKILL after 2 s) and restores
+///   DISPLAY.
 /// Throws std::runtime_error saying "apt-get install xvfb xauth" when Xvfb is not installed, and
-/// std::runtime_error when it does not start.
+/// std::runtime_error (with the errno text when the system said why) when it does not start.
 class ScopedDisplay {
  public:
   ScopedDisplay();
@@ -22,19 +26,16 @@ class ScopedDisplay {
   ScopedDisplay(const ScopedDisplay&) = delete;
   ScopedDisplay& operator=(const ScopedDisplay&) = delete;
 
-  /// The display in use, e.g. ":91".
+  /// The display in use, e.g. ":1".
   const std::string& display() const { return display_; }
   /// True when this object started an Xvfb.
-  bool started_xvfb() const { return pid_ > 0; }
+  bool started_xvfb() const { return xvfb_.has_value(); }
 
  private:
   std::string display_;
   std::string previous_;  // the DISPLAY before, restored by the destructor
   bool had_previous_ = false;
-  pid_t pid_ = -1;
+  std::optional<Child> xvfb_;  // the Xvfb this object started
 };
-
-/// The full path of `program` found on PATH, or empty when it is not there.
-std::string find_on_path(const std::string& program);
 
 }  // namespace gannet::postproc
