@@ -30,6 +30,7 @@ add_subdirectory(structure)
 add_subdirectory(coupling)
 add_subdirectory(postproc)
 add_subdirectory(cases)
+add_subdirectory(validation)
 
 if(GANNET_BUILD_TESTS)
   enable_testing()

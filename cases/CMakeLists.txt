@@ -14,34 +14,7 @@ target_include_directories(gannet_cases PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gener
 target_link_libraries(gannet_cases PUBLIC gannet_coupling gannet_postproc tomlplusplus::tomlplusplus
   PRIVATE gannet_warnings)
 
+# The gannet program: run, render, and validate (gannet_validation, validation/CMakeLists.txt).
 add_executable(gannet main.cpp)
-target_link_libraries(gannet PRIVATE gannet_cases CLI11::CLI11 gannet_warnings)
+target_link_libraries(gannet PRIVATE gannet_cases gannet_validation CLI11::CLI11 gannet_warnings)
 target_compile_definitions(gannet PRIVATE GANNET_VERSION="${PROJECT_VERSION}")
-
-# gannet validate (cases/validate*.cpp). The jet, bird and gate cases it runs and the planar-jet and
-# gate-tip references it compares with are compiled in, like the default case, so that it runs from
-# any folder. Its plot scripts stay in the source tree (postproc/plots/; GANNET_PLOTS_DIR overrides
-# at run time). The git commit for its report is read at every build (cases/validate_commit.cmake).
-set(GANNET_VALIDATE_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/jet_plate.toml
-  ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_hemi.toml
-  ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_flat.toml
-  ${CMAKE_CURRENT_SOURCE_DIR}/gate_dam_break.toml
-  ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv
-  ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GANNET_VALIDATE_INPUTS})
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/jet_plate.toml GANNET_VALIDATE_JET_TEXT)
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_hemi.toml GANNET_VALIDATE_HEMI_TEXT)
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bird_plate_flat.toml GANNET_VALIDATE_FLAT_TEXT)
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/gate_dam_break.toml GANNET_VALIDATE_GATE_TEXT)
-file(READ ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv GANNET_VALIDATE_PROFILE_TEXT)
-file(READ ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv GANNET_VALIDATE_GATE_TIP_TEXT)
-set(GANNET_VALIDATE_PLOTS_DIR ${PROJECT_SOURCE_DIR}/postproc/plots)
-configure_file(validate_build.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cases/validate_build.hpp @ONLY)
-set(GANNET_VALIDATE_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/cases/validate_commit.hpp)
-add_custom_target(gannet_validate_commit
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${GANNET_VALIDATE_COMMIT_HEADER}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/validate_commit.cmake
-  BYPRODUCTS ${GANNET_VALIDATE_COMMIT_HEADER}
-  COMMENT "Reading the git commit for gannet validate"
-  VERBATIM)
-add_dependencies(gannet_cases gannet_validate_commit)

@@ -13,7 +13,7 @@
 #include "cases/case_reader.hpp"
 #include "cases/default_case.hpp"
 #include "cases/runner.hpp"
-#include "cases/validate.hpp"
+#include "validation/validate.hpp"
 #include "common/error.hpp"
 #include "postproc/render.hpp"
 
@@ -159,7 +159,7 @@ CLI::App* setup_validate(CLI::App& app, ValidateCliOptions& opt) {
       "validate", "Run the validation studies and write their plots, CSVs and report.md");
   validate->add_option("study", opt.studies,
                        fmt::format("The studies to run: {}. Without any, all of them",
-                                   fmt::join(cases::validation::study_names(), ", ")))
+                                   fmt::join(validation::study_names(), ", ")))
       ->type_name("STUDY");
   validate->add_flag("--quick", opt.quick,
                      "The reduced set meant for CI: 10 and 100 m/s, convergence with h = L/10 "
@@ -187,15 +187,15 @@ CLI::App* setup_validate(CLI::App& app, ValidateCliOptions& opt) {
 }
 
 int validate_command(const ValidateCliOptions& opt, int argc, char** argv) {
-  cases::validation::ValidateOptions vo;
+  validation::ValidateOptions vo;
   vo.studies = opt.studies;
   vo.quick = opt.quick;
   vo.out_dir = opt.out_dir;
   vo.jobs = opt.jobs;
   for (int i = 0; i < argc; ++i) vo.command += (i ? " " : "") + std::string(i ? argv[i] : "gannet");
-  cases::validation::select_studies(vo.studies, vo.quick);  // an unknown study: exit 2 first
+  validation::select_studies(vo.studies, vo.quick);  // an unknown study: exit 2 first
   check_out_dir(opt.out_dir);
-  return cases::validation::validate(vo);
+  return validation::validate(vo);
 }
 
 }  // namespace

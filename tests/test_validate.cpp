@@ -1,4 +1,4 @@
-// Tests of `gannet validate` (cases/validate*.cpp) without its simulations: the metrics on
+// Tests of `gannet validate` (validation/) without its simulations: the metrics on
 // synthetic histories whose answers are known in closed form, the report and its exit status,
 // the child-process runner on runs of a few steps, and bad input on the command line.
 
@@ -16,16 +16,16 @@
 #include <string>
 #include <vector>
 
-#include "cases/validate.hpp"
-#include "cases/validate_metrics.hpp"
-#include "cases/validate_report.hpp"
-#include "cases/validate_runner.hpp"
+#include "validation/validate.hpp"
+#include "validation/metrics.hpp"
+#include "validation/report.hpp"
+#include "validation/runner.hpp"
 #include "common/error.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using namespace gannet::cases::validation;
+using namespace gannet::validation;
 
 constexpr double kPi = std::numbers::pi;
 

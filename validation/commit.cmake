@@ -1,6 +1,6 @@
 # Writes OUT, a header with the git commit of SOURCE_DIR, for `gannet validate`'s report. Run at
-# every build (cases/CMakeLists.txt); OUT is rewritten only when its text changes, so that only
-# cases/validate.cpp recompiles after a commit. Read-only git commands only.
+# every build (validation/CMakeLists.txt); OUT is rewritten only when its text changes, so that only
+# validation/validate.cpp recompiles after a commit. Read-only git commands only.
 set(commit "unknown (not a git checkout)")
 set(changes false)
 find_package(Git QUIET)
@@ -17,13 +17,13 @@ if(GIT_FOUND)
     endif()
   endif()
 endif()
-set(text "#pragma once\n// Generated at build time by cases/validate_commit.cmake.\n"
-  "namespace gannet::cases::validation {\n"
+set(text "#pragma once\n// Generated at build time by validation/commit.cmake.\n"
+  "namespace gannet::validation {\n"
   "/// The git commit gannet was built from.\n"
   "inline constexpr const char* kGitCommit = \"${commit}\";\n"
   "/// Whether tracked files differed from that commit when it was built.\n"
   "inline constexpr bool kGitLocalChanges = ${changes};\n"
-  "}  // namespace gannet::cases::validation\n")
+  "}  // namespace gannet::validation\n")
 set(old "")
 if(EXISTS "${OUT}")
   file(READ "${OUT}" old)

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace gannet::cases::validation {
+namespace gannet::validation {
 
 /// A check's result; `info` is a value that is reported and not checked.
 enum class Outcome { pass, fail, info };
@@ -76,4 +76,4 @@ int exit_status(const std::vector<Check>& checks);
 /// A table cell: '|' escaped, line breaks as spaces.
 std::string markdown_cell(const std::string& text);
 
-}  // namespace gannet::cases::validation
+}  // namespace gannet::validation

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace gannet::cases::validation {
+namespace gannet::validation {
 
 /// One child process: `program args...`, with its standard output and error in `log`.
 struct Job {
@@ -49,4 +49,4 @@ double run_fraction_from_log(const std::string& log_tail);
 /// A duration for people: "42 s", "3 min 05 s", "1 h 02 min".
 std::string format_duration(double seconds);
 
-}  // namespace gannet::cases::validation
+}  // namespace gannet::validation

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-namespace gannet::cases::validation {
+namespace gannet::validation {
 
 /// A CSV table of numbers with a header line, read back from a run (history.csv, a profile).
 struct Table {
@@ -132,4 +132,4 @@ std::optional<SampledRms> rms_at_samples(std::span<const double> t, std::span<co
                                          std::span<const double> t_ref,
                                          std::span<const double> y_ref);
 
-}  // namespace gannet::cases::validation
+}  // namespace gannet::validation

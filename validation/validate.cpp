@@ -1,4 +1,4 @@
-#include "cases/validate.hpp"
+#include "validation/validate.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -18,20 +18,23 @@
 
 #include "cases/case_reader.hpp"
 #include "cases/scenario.hpp"
-#include "cases/validate_build.hpp"
-#include "cases/validate_commit.hpp"
-#include "cases/validate_metrics.hpp"
-#include "cases/validate_report.hpp"
-#include "cases/validate_runner.hpp"
+#include "validation/build.hpp"
+#include "validation/commit.hpp"
+#include "validation/metrics.hpp"
+#include "validation/report.hpp"
+#include "validation/runner.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "postproc/profile.hpp"
 
-namespace gannet::cases::validation {
+namespace gannet::validation {
 
 namespace {
 
 namespace fs = std::filesystem;
+using cases::BodyDef;
+using cases::CaseDef;
+using cases::TargetDef;
 using Clock = std::chrono::steady_clock;
 
 // ---------------------------------------------------------------------------------------------
@@ -168,18 +171,18 @@ class Plan {
     run.case_name = case_name;
     run.overrides = std::move(overrides);
     run.def = resolve(case_name, run.overrides);
-    run.key = to_toml(run.def);
+    run.key = cases::to_toml(run.def);
     for (std::size_t i = 0; i < runs.size(); ++i)
       if (runs[i].key == run.key) return i;
     const BodyDef& body = run.def.bodies.front();
     run.u0 = norm(body.velocity);
     if (run.u0 > 0.0) run.direction = (1.0 / run.u0) * body.velocity;
-    run.extent = body_extent(body, run.direction);
-    run.width = body_extent(body, {-run.direction.y, run.direction.x});
+    run.extent = cases::body_extent(body, run.direction);
+    run.width = cases::body_extent(body, {-run.direction.y, run.direction.x});
     run.rho = run.def.fluid.density;
     const double h = run.def.fluid.spacing;
     const double steps = run.def.time.end.value() / run.def.time.dt.value();
-    run.weight = std::pow(body_area(body) / (h * h), 1.22) * steps;  // bench/RESULTS.md: N^1.22
+    run.weight = std::pow(cases::body_area(body) / (h * h), 1.22) * steps;  // bench/RESULTS.md: N^1.22
     runs.push_back(std::move(run));
     return runs.size() - 1;
   }
@@ -187,7 +190,7 @@ class Plan {
   /// The case `case_name` with `overrides`, read from its copy in cases/ and resolved.
   CaseDef resolve(const std::string& case_name, const std::vector<std::string>& overrides) const {
     try {
-      return resolve_case(read_case_file(case_file(case_name), overrides));
+      return cases::resolve_case(cases::read_case_file(case_file(case_name), overrides));
     } catch (const InputError& e) {
       throw std::logic_error(
           fmt::format("validate's own run of {} is not valid: {}", case_name, e.what()));
@@ -209,7 +212,7 @@ double gap_of(const CaseDef& def) {
   double gap = std::numeric_limits<double>::infinity();
   for (const TargetDef& t : def.targets)
     if (t.type == "rigid_plate")
-      gap = std::min(gap, body_segment_distance(def.bodies.front(), t.start, t.end));
+      gap = std::min(gap, cases::body_segment_distance(def.bodies.front(), t.start, t.end));
   return std::isfinite(gap) ? gap : 0.0;
 }
 
@@ -297,7 +300,7 @@ double mean_ratio(const Run& r, double a, double b) {
 
 struct PlotJob {
   PlotEntry entry;
-  std::string script;  ///< postproc/plots/<script>
+  std::string script;  ///< validation/plots/<script>
 };
 
 struct Results {
@@ -889,7 +892,7 @@ class Studies {
 /// How the plots are made: a python3 with matplotlib and the folder of the scripts.
 struct Plotter {
   std::string python;  ///< empty when plots are skipped
-  fs::path scripts;    ///< postproc/plots/
+  fs::path scripts;    ///< validation/plots/
   std::string note;    ///< for the report
 };
 
@@ -905,7 +908,7 @@ fs::path plots_dir() {
   if (fs::is_directory(kPlotsSourceDir)) return kPlotsSourceDir;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path(kPlotsSourceDir) : exe.parent_path() / ".." / ".." / "postproc" / "plots";
+  return ec ? fs::path(kPlotsSourceDir) : exe.parent_path() / ".." / ".." / "validation" / "plots";
 }
 
 Plotter find_plotter(const fs::path& log) {
@@ -914,7 +917,7 @@ Plotter find_plotter(const fs::path& log) {
   if (!fs::is_regular_file(p.scripts / "gannet_plot.py")) {
     p.note = fmt::format(
         "**skipped**: the plot scripts are not in {} (set GANNET_PLOTS_DIR to "
-        "the folder postproc/plots of the source tree)",
+        "the folder validation/plots of the source tree)",
         p.scripts.string());
     return p;
   }
@@ -1167,4 +1170,4 @@ int validate(const ValidateOptions& options) {
   return status;
 }
 
-}  // namespace gannet::cases::validation
+}  // namespace gannet::validation

@@ -1,4 +1,4 @@
-#include "cases/validate_runner.hpp"
+#include "validation/runner.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -19,7 +19,7 @@
 
 extern char** environ;
 
-namespace gannet::cases::validation {
+namespace gannet::validation {
 
 namespace {
 
@@ -242,4 +242,4 @@ JobResult run_and_wait(const std::string& program, const std::vector<std::string
   return r;
 }
 
-}  // namespace gannet::cases::validation
+}  // namespace gannet::validation

@@ -1,4 +1,4 @@
-"""Shared helpers of gannet's plot scripts (postproc/plots/*.py), run by `gannet validate`.
+"""Shared helpers of gannet's plot scripts (validation/plots/*.py), run by `gannet validate`.
 
 Each script is run as `python3 script.py <csv...> <png>`. A CSV has optional leading comment lines
 `# key = value` (metadata), a header line, and rows; columns that are all numbers become numpy

@@ -1,4 +1,4 @@
-#include "cases/validate_metrics.hpp"
+#include "validation/metrics.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace gannet::cases::validation {
+namespace gannet::validation {
 
 namespace {
 
@@ -278,4 +278,4 @@ std::optional<SampledRms> rms_at_samples(std::span<const double> t, std::span<co
   return SampledRms{std::sqrt(sum / static_cast<double>(n)), n};
 }
 
-}  // namespace gannet::cases::validation
+}  // namespace gannet::validation

@@ -1,13 +1,13 @@
-#include "cases/validate_report.hpp"
+#include "validation/report.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 
-#include "cases/validate_runner.hpp"
+#include "validation/runner.hpp"
 #include "common/error.hpp"
 
-namespace gannet::cases::validation {
+namespace gannet::validation {
 
 Check checked(std::string study, std::string name, std::string reference, std::string value,
               std::string tolerance, bool passed) {
@@ -116,4 +116,4 @@ std::string report_markdown(const Report& r) {
   return s;
 }
 
-}  // namespace gannet::cases::validation
+}  // namespace gannet::validation

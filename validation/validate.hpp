@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace gannet::cases::validation {
+namespace gannet::validation {
 
 /// The studies, in report order: speed, similarity, convergence, profile, birds, gate.
 const std::vector<std::string>& study_names();
@@ -31,4 +31,4 @@ struct ValidateOptions {
 /// study or an output folder that cannot be written, before anything runs.
 int validate(const ValidateOptions& options);
 
-}  // namespace gannet::cases::validation
+}  // namespace gannet::validation

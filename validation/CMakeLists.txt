@@ -1,0 +1,35 @@
+# gannet_validation: `gannet validate`, its run plan, child processes, studies, report and plots.
+# It reads and resolves case files (gannet_cases) to plan its runs. Only the gannet program
+# (cases/main.cpp) and tests/test_validate.cpp link it.
+file(GLOB GANNET_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(gannet_validation STATIC ${GANNET_VALIDATION_SOURCES})
+target_include_directories(gannet_validation PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(gannet_validation PUBLIC gannet_cases PRIVATE gannet_warnings)
+
+# The jet, bird and gate cases it runs and the planar-jet and gate-tip references it compares
+# with are compiled in, like the default case, so that it runs from any folder. Its plot scripts
+# stay in the source tree (validation/plots/; GANNET_PLOTS_DIR overrides at run time). The git
+# commit for its report is read at every build (validation/commit.cmake).
+set(GANNET_VALIDATE_INPUTS ${PROJECT_SOURCE_DIR}/cases/jet_plate.toml
+  ${PROJECT_SOURCE_DIR}/cases/bird_plate_hemi.toml
+  ${PROJECT_SOURCE_DIR}/cases/bird_plate_flat.toml
+  ${PROJECT_SOURCE_DIR}/cases/gate_dam_break.toml
+  ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv
+  ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GANNET_VALIDATE_INPUTS})
+file(READ ${PROJECT_SOURCE_DIR}/cases/jet_plate.toml GANNET_VALIDATE_JET_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/cases/bird_plate_hemi.toml GANNET_VALIDATE_HEMI_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/cases/bird_plate_flat.toml GANNET_VALIDATE_FLAT_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/cases/gate_dam_break.toml GANNET_VALIDATE_GATE_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv GANNET_VALIDATE_PROFILE_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv GANNET_VALIDATE_GATE_TIP_TEXT)
+set(GANNET_VALIDATE_PLOTS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/plots)
+configure_file(build.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/validation/build.hpp @ONLY)
+set(GANNET_VALIDATE_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/validation/commit.hpp)
+add_custom_target(gannet_validate_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${GANNET_VALIDATE_COMMIT_HEADER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/commit.cmake
+  BYPRODUCTS ${GANNET_VALIDATE_COMMIT_HEADER}
+  COMMENT "Reading the git commit for gannet validate"
+  VERBATIM)
+add_dependencies(gannet_validation gannet_validate_commit)
