@@ -1,0 +1,160 @@
+#include "validation/plan.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+
+#include "cases/case_reader.hpp"
+#include "cases/scenario.hpp"
+#include "common/error.hpp"
+#include "validation/build.hpp"
+#include "validation/format.hpp"
+
+namespace gannet::validation {
+
+namespace fs = std::filesystem;
+using cases::BodyDef;
+using cases::CaseDef;
+using cases::TargetDef;
+
+const std::vector<std::string>& case_names() {
+  static const std::vector<std::string> names{kJetCase, kHemiCase, kFlatCase, kGateCase};
+  return names;
+}
+
+const char* case_text(const std::string& name) {
+  if (name == kJetCase) return kJetCaseText;
+  if (name == kHemiCase) return kBirdHemiCaseText;
+  if (name == kGateCase) return kGateCaseText;
+  return kBirdFlatCaseText;
+}
+
+std::size_t Plan::add(const std::string& name, const std::string& case_name,
+                      std::vector<std::string> overrides) {
+  Run run;
+  run.name = name;
+  run.case_name = case_name;
+  run.overrides = std::move(overrides);
+  run.def = resolve(case_name, run.overrides);
+  run.key = cases::to_toml(run.def);
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (runs[i].key == run.key) return i;
+  const BodyDef& body = run.def.bodies.front();
+  run.u0 = norm(body.velocity);
+  if (run.u0 > 0.0) run.direction = (1.0 / run.u0) * body.velocity;
+  run.extent = cases::body_extent(body, run.direction);
+  run.width = cases::body_extent(body, {-run.direction.y, run.direction.x});
+  run.rho = run.def.fluid.density;
+  const double h = run.def.fluid.spacing;
+  const double steps = run.def.time.end.value() / run.def.time.dt.value();
+  // bench/RESULTS.md: the cost of a step grows as N^1.22 with N particles.
+  run.weight = std::pow(cases::body_area(body) / (h * h), 1.22) * steps;
+  runs.push_back(std::move(run));
+  return runs.size() - 1;
+}
+
+CaseDef Plan::resolve(const std::string& case_name,
+                      const std::vector<std::string>& overrides) const {
+  try {
+    return cases::resolve_case(cases::read_case_file(case_file(case_name), overrides));
+  } catch (const InputError& e) {
+    throw std::logic_error(
+        fmt::format("validate's own run of {} is not valid: {}", case_name, e.what()));
+  }
+}
+
+namespace {
+
+/// The gap between a body and the nearest rigid plate, m.
+double gap_of(const CaseDef& def) {
+  double gap = std::numeric_limits<double>::infinity();
+  for (const TargetDef& t : def.targets)
+    if (t.type == "rigid_plate")
+      gap = std::min(gap, cases::body_segment_distance(def.bodies.front(), t.start, t.end));
+  return std::isfinite(gap) ? gap : 0.0;
+}
+
+}  // namespace
+
+std::size_t add_jet(Plan& plan, double u0, int l_over_h, std::optional<double> dt,
+                    std::optional<std::string> wall_condition) {
+  const CaseDef base = plan.resolve(kJetCase, {});
+  const BodyDef& jet = base.bodies.front();
+  const double L = jet.size.x, h0 = base.fluid.spacing;
+  const double h = L / l_over_h;
+  std::vector<std::string> o{fmt::format("body.{}.velocity=[0,{}]", jet.name, num(-u0))};
+  if (std::abs(h - h0) > 1e-9 * h0) {
+    // The case's jet starts one spacing above the plate: keep that at the new spacing.
+    o.push_back(fmt::format("fluid.spacing={}", num(h)));
+    o.push_back(fmt::format("body.{}.center=[{},{}]", jet.name, num(jet.center.x),
+                            num(jet.center.y - h0 + h)));
+  }
+  if (dt) o.push_back(fmt::format("time.dt={}", num(*dt)));
+  if (wall_condition) o.push_back(fmt::format("fluid.wall_condition=\"{}\"", *wall_condition));
+  o.push_back("output.vtk_interval=0");
+
+  const CaseDef def = plan.resolve(kJetCase, o);
+  const double step = def.time.dt.value();
+  const double t_half = gap_of(def) / u0 + 0.5 * jet.size.y / u0;
+  std::vector<double> times;
+  for (int k = -3; k <= 1; ++k)
+    if (t_half + k * step > 0.0) times.push_back(t_half + k * step);
+  std::string list;
+  for (double t : times) append(list, ",", num(t));
+  o.push_back(fmt::format("probe.{}.times=[{}]", kWallProbe, list));
+
+  std::string name = fmt::format("jet_u{:g}_L{}", u0, l_over_h);
+  if (dt) name += fmt::format("_dt{:.4g}us", *dt * 1e6);
+  if (wall_condition) name += "_" + *wall_condition;
+  const std::size_t i = plan.add(name, kJetCase, o);
+  if (plan.runs[i].profile_times.empty()) plan.runs[i].profile_times = times;
+  return i;
+}
+
+std::size_t add_case(Plan& plan, const std::string& case_name) {
+  return plan.add(case_name, case_name, {"output.vtk_interval=0"});
+}
+
+void read_back(Run& run, const fs::path& out_dir) {
+  const std::string log = fs::relative(run.log, out_dir).string();
+  if (!run.result.ok()) {
+    run.problem = fmt::format("run {} failed: {}, see {}", run.name, run.result.describe(), log);
+    return;
+  }
+  try {
+    run.history = read_table(run.dir / "history.csv");
+    const Table& h = *run.history;
+    if (run.case_name == kGateCase) {
+      // The dam break starts at rest at t = 0: no contact to find, t0 = 0.
+      for (const char* c : {"t", "area", "kinetic_energy", kGateTipX, kGateTipY, kCouplingColumn})
+        (void)h.column(c);
+      run.t0 = 0.0;
+      return;
+    }
+    for (const char* c : {"t", "area", "kinetic_energy", kCenterColumn}) (void)h.column(c);
+    run.t0 = first_nonzero_time(h.column("t"), h.column(kCenterColumn));
+    if (!run.t0)
+      run.problem =
+          fmt::format("run {}: {} is zero throughout, no contact", run.name, kCenterColumn);
+  } catch (const std::exception& e) {
+    run.history.reset();
+    run.problem = fmt::format("run {}: {}", run.name, e.what());
+  }
+}
+
+bool usable(const Run& r) {
+  return r.history && r.t0;
+}
+
+double mean_ratio(const Run& r, double a, double b) {
+  const Table& h = *r.history;
+  const double T = r.duration();
+  return time_mean(h.column("t"), h.column(kCenterColumn), *r.t0 + a * T, *r.t0 + b * T) /
+         r.p_ref();
+}
+
+}  // namespace gannet::validation

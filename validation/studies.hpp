@@ -1,0 +1,94 @@
+#pragma once
+// The studies of `gannet validate` (README "Validation: gannet validate"; REFERENCE.md), and the
+// context they share: the plan whose runs they measure, and the checks and plots they add. Each
+// family is a file of its own: jets.cpp (speed, similarity, convergence, profile), birds.cpp,
+// gate.cpp, and bookkeeping.cpp (every run).
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/atomic_file.hpp"
+#include "validation/plan.hpp"
+#include "validation/plots.hpp"
+#include "validation/report.hpp"
+
+namespace gannet::validation {
+
+// ---------------------------------------------------------------------------------------------
+// The studies' parameters (README "Validation: gannet validate"; REFERENCE.md).
+
+inline const std::vector<double> kSpeeds{10.0, 25.0, 50.0, 100.0, 200.0, 400.0};  ///< m/s
+inline const std::vector<double> kQuickSpeeds{10.0, 100.0};                       ///< m/s
+inline const std::vector<int> kSpacings{10, 20, 40};    ///< L/h of the convergence study
+inline const std::vector<int> kQuickSpacings{10, 20};   ///< L/h, --quick
+constexpr int kSpacing = 20;                            ///< L/h of the speed and profile studies
+constexpr double kConvergenceSpeed = 10.0;              ///< m/s
+constexpr double kProfileSpeed = 10.0;                  ///< m/s
+constexpr double kPlateauFrom = 0.3, kPlateauTo = 0.7;  ///< the plateau window, multiples of T
+constexpr double kPlateauTolerance = 0.03;              ///< REFERENCE.md: within 3% of ½ rho u0²
+constexpr double kStagnationTolerance = 0.10;           ///< REFERENCE.md: p_S within 10%
+constexpr double kSimilarityTolerance = 0.03;   ///< largest plateau difference, of ½ rho u0²
+constexpr double kProfileRange = 1.5;           ///< |x| < 1.5 L
+constexpr double kProfileTolerance = 0.10;      ///< of p0 = ½ rho u0²
+constexpr double kAreaTolerance = 0.01;         ///< REFERENCE.md: area within 1%
+constexpr double kMomentumTolerance = 0.05;     ///< momentum balance, of rho A u0
+constexpr double kBirdPlateauTolerance = 0.15;  ///< bird plateau within 15% of P_s
+constexpr double kBirdDropLevel = 0.5;          ///< the drop: p/P_s below this
+constexpr double kImpactSkip = 0.05;            ///< the impact peak's window, multiple of T
+constexpr double kWaterSoundSpeed = 1483.0;     ///< c0 of water, m/s (REFERENCE.md, Wilbeck)
+constexpr double kGatePeakXTolerance = 0.15;    ///< horizontal tip peak, of the experiment's
+constexpr double kGatePeakYTolerance = 0.25;    ///< vertical tip peak, of the experiment's
+constexpr double kGateTimeTolerance = 0.03;     ///< time of the horizontal peak, s
+
+/// What the studies add, in report order.
+struct Results {
+  std::vector<Check> checks;
+  std::vector<PlotJob> plots;
+};
+
+/// The studies: each reads its runs of the plan, writes its CSVs into the output folder, and
+/// adds its checks and its plots to the results. @pre every run of the plan has been read back.
+class Studies {
+ public:
+  Studies(const std::filesystem::path& out_dir, Plan& plan, Results& results)
+      : out_(out_dir), plan_(plan), res_(results) {}
+
+  /// Writes `text` into the output folder's `file`, atomically.
+  void write(const std::string& file, const std::string& text) {
+    write_file_atomically(out_ / file, text);
+  }
+
+  /// The jet's plateau and p_S at each speed of `runs` (jets.cpp).
+  void speed(const std::vector<std::size_t>& runs);
+  /// The jet's curves at every speed of `runs`, in similarity variables (jets.cpp).
+  void similarity(const std::vector<std::size_t>& runs);
+  /// The jet at the spacings L/h = `l_over_h`, one per run of `runs` (jets.cpp).
+  void convergence(const std::vector<std::size_t>& runs, const std::vector<int>& l_over_h);
+  /// The wall pressure at T/2 of the free-slip jet `slip`, checked, and of the no-slip jet
+  /// `no_slip`, reported, against the exact steady planar jet (jets.cpp).
+  void profile(std::size_t slip, std::size_t no_slip);
+  /// The hemispherical and the flat-ended bird (birds.cpp).
+  void birds(std::size_t hemi, std::size_t flat);
+  /// The dam break through the elastic gate against Antoci et al. 2007 (gate.cpp).
+  void gate(std::size_t index);
+  /// Every run of the plan: it completes, its area, its momentum (bookkeeping.cpp).
+  void bookkeeping();
+
+ private:
+  /// A jet's wall pressure at T/2 (jets.cpp).
+  struct WallProfile {
+    std::vector<double> x, p;  ///< x/L, p/(½ rho u0²)
+    double t = 0.0;            ///< the profile's time, s
+    std::string csv;
+  };
+  WallProfile wall_profile(const Run& r, std::string header) const;
+  void momentum(const Run& r);
+
+  std::filesystem::path out_;
+  Plan& plan_;
+  Results& res_;
+};
+
+}  // namespace gannet::validation
