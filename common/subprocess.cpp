@@ -152,23 +152,31 @@ void Child::close_pipe(int fd) {
   if (fd >= 0 && fd < 3) close_fd(pipes_[fd]);
 }
 
+void Child::forget_and_fail(int error) {
+  // waitpid failed (ECHILD: it is not, or no longer, our child): its pid is not ours to signal.
+  pid_ = -1;
+  fail(program_, "waitpid", error);
+}
+
 ExitStatus Child::wait() {
   if (status_) return *status_;
+  if (pid_ <= 0) fail(program_, "waitpid", ECHILD);  // moved from, or forgotten
   int status = 0;
   pid_t got = -1;
   do got = ::waitpid(pid_, &status, 0);
   while (got < 0 && errno == EINTR);
-  if (got != pid_) fail(program_, "waitpid", errno);
+  if (got != pid_) forget_and_fail(errno);
   status_ = status_of(status);
   return *status_;
 }
 
 std::optional<ExitStatus> Child::poll() {
   if (status_) return status_;
+  if (pid_ <= 0) fail(program_, "waitpid", ECHILD);  // moved from, or forgotten
   int status = 0;
   const pid_t got = ::waitpid(pid_, &status, WNOHANG);
   if (got == 0 || (got < 0 && errno == EINTR)) return std::nullopt;
-  if (got != pid_) fail(program_, "waitpid", errno);
+  if (got != pid_) forget_and_fail(errno);
   status_ = status_of(status);
   return status_;
 }

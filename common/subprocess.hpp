@@ -92,9 +92,11 @@ class Child {
   /// Closes this process's end of the pipe of stream `fd` (for stdin: the child sees end of file).
   void close_pipe(int fd);
 
-  /// Waits for the child to end (retrying on EINTR). Throws SubprocessError when waitpid fails.
+  /// Waits for the child to end (retrying on EINTR). Throws SubprocessError when waitpid fails,
+  /// and forgets the child then: it is not, or no longer, this process's to wait for or signal.
   ExitStatus wait();
-  /// Its status when it has ended, nullopt while it runs; never blocks. Throws SubprocessError.
+  /// Its status when it has ended, nullopt while it runs; never blocks. Throws SubprocessError
+  /// when waitpid fails, as wait() does.
   std::optional<ExitStatus> poll();
   /// Sends `signal` to the child while it runs (no-op once it has been reaped). Throws
   /// SubprocessError when kill fails.
@@ -106,6 +108,7 @@ class Child {
   void take(Child& other) noexcept;  // moves other's child into this, which holds none
   void end() noexcept;               // closes the pipes; kills and reaps a running child
   void close_pipes() noexcept;
+  [[noreturn]] void forget_and_fail(int error);
 
   std::string program_;
   pid_t pid_ = -1;

@@ -1,13 +1,9 @@
 #include "validation/runner.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -17,7 +13,7 @@
 #include <optional>
 #include <thread>
 
-extern char** environ;
+#include "common/subprocess.hpp"
 
 namespace gannet::validation {
 
@@ -30,39 +26,27 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-/// Starts `program args...` with its output in `log` (replaced, or appended); the pid, or -1
-/// with `error` set.
-pid_t spawn(const std::string& program, const std::vector<std::string>& args, const fs::path& log,
-            bool append, std::string& error) {
-  std::vector<std::string> argv_text{program};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  const std::string log_path = log.string();
-  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = -1;
-  const bool search = program.find('/') == std::string::npos;
-  const int rc = search
-                     ? posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv.data(), environ)
-                     : posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    error = fmt::format("{}: {} (log {})", program, std::strerror(rc), log_path);
-    return -1;
+/// Starts `program args...` with stdin from /dev/null and its output in `log` (replaced, or
+/// appended); the child, or nullopt with `error` set.
+std::optional<Child> start_child(const std::string& program, const std::vector<std::string>& args,
+                                 const fs::path& log, bool append, std::string& error) {
+  std::vector<std::string> argv{program};
+  argv.insert(argv.end(), args.begin(), args.end());
+  SpawnOptions io;
+  io.in = Redirect::null();
+  io.out = Redirect::file(log, append);
+  io.err = Redirect::to_stdout();
+  try {
+    return spawn(argv, io);
+  } catch (const SubprocessError& e) {
+    error = fmt::format("{} (log {})", e.what(), log.string());
+    return std::nullopt;
   }
-  return pid;
 }
 
-void set_status(JobResult& r, int status) {
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+void set_status(JobResult& r, const ExitStatus& s) {
+  r.exit_code = s.exit_code;
+  r.signal = s.signal;
 }
 
 /// The last few hundred bytes of a file.
@@ -119,9 +103,7 @@ class ProgressLine {
 
 std::string JobResult::describe() const {
   if (!error.empty()) return "not started: " + error;
-  if (signal != 0) return fmt::format("killed by signal {} ({})", signal, ::strsignal(signal));
-  if (exit_code < 0) return "did not exit normally";
-  return fmt::format("exit {}", exit_code);
+  return ExitStatus{exit_code, signal}.describe();
 }
 
 double run_fraction_from_log(const std::string& log_tail) {
@@ -156,7 +138,7 @@ std::vector<JobResult> run_jobs(const std::string& program, const std::vector<Jo
 
   struct Running {
     std::size_t job;
-    pid_t pid;
+    Child child;
     Clock::time_point start;
   };
   std::vector<Running> running;
@@ -185,31 +167,36 @@ std::vector<JobResult> run_jobs(const std::string& program, const std::vector<Jo
     while (running.size() < parallel && next < order.size()) {
       const std::size_t k = order[next++];
       JobResult& r = results[k];
-      const pid_t pid = spawn(program, jobs[k].args, jobs[k].log, false, r.error);
-      if (pid < 0) {
+      std::optional<Child> child = start_child(program, jobs[k].args, jobs[k].log, false, r.error);
+      if (!child) {
         ++done, ++failed, done_weight += jobs[k].weight;
         line.message(fmt::format("  {}: {}", jobs[k].name, r.describe()));
         continue;
       }
-      running.push_back({k, pid, Clock::now()});
+      running.push_back({k, std::move(*child), Clock::now()});
       launched = true;
     }
     if (launched) line.update(status_text, true);
     bool reaped = false;
     for (std::size_t i = 0; i < running.size();) {
-      int status = 0;
-      const pid_t got = ::waitpid(running[i].pid, &status, WNOHANG);
-      if (got == 0 || (got < 0 && errno == EINTR)) {
+      std::optional<ExitStatus> status;
+      std::string wait_error;
+      try {
+        status = running[i].child.poll();
+      } catch (const SubprocessError& e) {
+        wait_error = fmt::format("waitpid: {}", std::strerror(e.error_number()));
+      }
+      if (!status && wait_error.empty()) {
         ++i;
         continue;
       }
       const std::size_t k = running[i].job;
       JobResult& r = results[k];
       r.wall_s = seconds_since(running[i].start);
-      if (got > 0)
-        set_status(r, status);
+      if (status)
+        set_status(r, *status);
       else
-        r.error = fmt::format("waitpid: {}", std::strerror(errno));
+        r.error = wait_error;
       ++done, done_weight += jobs[k].weight;
       if (!r.ok()) ++failed;
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
@@ -228,16 +215,13 @@ JobResult run_and_wait(const std::string& program, const std::vector<std::string
                        const fs::path& log) {
   JobResult r;
   const Clock::time_point start = Clock::now();
-  const pid_t pid = spawn(program, args, log, true, r.error);
-  if (pid < 0) return r;
-  int status = 0;
-  pid_t got = -1;
-  do got = ::waitpid(pid, &status, 0);
-  while (got < 0 && errno == EINTR);
-  if (got == pid)
-    set_status(r, status);
-  else
-    r.error = fmt::format("waitpid: {}", std::strerror(errno));
+  std::optional<Child> child = start_child(program, args, log, true, r.error);
+  if (!child) return r;
+  try {
+    set_status(r, child->wait());
+  } catch (const SubprocessError& e) {
+    r.error = fmt::format("waitpid: {}", std::strerror(e.error_number()));
+  }
   r.wall_s = seconds_since(start);
   return r;
 }
