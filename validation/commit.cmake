@@ -17,7 +17,7 @@ if(GIT_FOUND)
     endif()
   endif()
 endif()
-set(text "#pragma once\n// Generated at build time by validation/commit.cmake.\n"
+string(CONCAT text "#pragma once\n// Generated at build time by validation/commit.cmake.\n"
   "namespace gannet::validation {\n"
   "/// The git commit gannet was built from.\n"
   "inline constexpr const char* kGitCommit = \"${commit}\";\n"
