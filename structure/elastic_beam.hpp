@@ -224,6 +224,8 @@ class ElasticBeam final : public Target {
   std::vector<double> consistent_rates(const std::vector<double>& y) const;
   std::size_t unknowns() const { return free_.size(); }
 
+  static constexpr std::size_t kDofs = 3;  // u, w, theta per node
+
   ElasticBeamDef def_;
   double length_ = 0.0;           // m
   double element_length_ = 0.0;   // m
