@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(gannet VERSION 0.1.0 LANGUAGES CXX)
 
-# gannet: PFEM bird-strike fluid-structure coupling testbed (see README.md and DESIGN.md).
+# gannet: PFEM bird-strike fluid-structure coupling testbed (see README.md and docs/design.md).
 # The build type is never forced here: scripts/demo and scripts/test ask for Release.
 
 option(GANNET_BUILD_TESTS "Build the GoogleTest suite" ON)

@@ -1,5 +1,5 @@
 #pragma once
-// CaseDef: a case file as plain data (STYLE.md rule 4). The reader (case_reader.hpp) fills it
+// CaseDef: a case file as plain data. The reader (case_reader.hpp) fills it
 // from TOML and validates every value once; the scenario builder turns it into a simulation.
 // "auto" values are std::nullopt until resolve_case() fills them in.
 

@@ -1,5 +1,5 @@
 // The gannet command line. Each subcommand is a pair: setup_<name> declares its options, and
-// <name>_command runs it. main dispatches and maps every error to an exit code (DESIGN.md).
+// <name>_command runs it. main dispatches and maps every error to an exit code (docs/design.md).
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -150,7 +150,7 @@ int render_command(const RenderCliOptions& opt) {
 struct ValidateCliOptions {
   std::vector<std::string> studies;  // empty: all of them
   bool quick = false;
-  std::string out_dir = "validation";
+  std::string out_dir = "validation_out";
   unsigned jobs = 0;                 // 0: the number of cores
 };
 

@@ -33,7 +33,7 @@ struct ResolvedProbe {
   std::size_t next_time = 0;           ///< line probe: index of the next time to write
 };
 
-/// Everything a run writes into its output folder (DESIGN.md "What a run writes").
+/// Everything a run writes into its output folder (README, "The outputs").
 class RunOutput {
  public:
   RunOutput(const CaseDef& def, const coupling::Simulation& sim, fs::path dir)

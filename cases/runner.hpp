@@ -1,6 +1,6 @@
 #pragma once
 // Running a resolved case: builds the fluid, the targets and the coupling, runs the time loop and
-// writes every output of DESIGN.md into the output folder.
+// writes every output of the README into the output folder.
 
 #include <filesystem>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The two tiers of errors (STYLE.md rule 5): a user error for bad input, exit code 2; a numerical
+// The two tiers of errors: a user error for bad input, exit code 2; a numerical
 // failure that a smaller time step did not cure, exit code 3; and GANNET_ASSERT for internal
 // invariants, checked in debug builds only.
 
@@ -36,7 +36,7 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Process exit codes of the gannet command (DESIGN.md).
+/// Process exit codes of the gannet command (docs/design.md).
 enum ExitCode : int { kExitSuccess = 0, kExitFailure = 1, kExitBadInput = 2, kExitNumerical = 3 };
 
 }  // namespace gannet

@@ -1,5 +1,5 @@
 #pragma once
-// The acceleration of an implicit coupling (STYLE.md rule 1): one small interface on the flat
+// The acceleration of an implicit coupling: one small interface on the flat
 // interface vectors, so that each algorithm is tested on a plain fixed-point problem x = H(x)
 // with no fluid. Within a step, iteration k gives the fluid x_k; the structure answers H(x_k);
 // the accelerator proposes x_{k+1}. Aitken (aitken.hpp) and IQN-ILS (iqn_ils.hpp) implement it.

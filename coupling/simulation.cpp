@@ -220,9 +220,8 @@ StepReport Simulation::step_implicit(double dt) {
 
 StepReport Simulation::advance() {
   // The step ends the run when what is left fits in it; when what is left is between one and
-  // one and a half steps, the last two steps share it. So no step is a sliver of the end: the
-  // PSPG terms carry tau/dt (1.5 at dt = h/(3U)), and a step of a hundredth of dt made the
-  // flat bird's last centre pressure -315 P_s.
+  // one and a half steps, the last two steps share it, so that no step is a sliver of the end
+  // (the PSPG terms carry tau/dt; docs/design.md).
   const double remaining = def_.end_time - time_;
   double dt = std::min(dt_try_, def_.dt);
   if (remaining <= dt * (1.0 + 1e-12)) {

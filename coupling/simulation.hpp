@@ -1,5 +1,5 @@
 #pragma once
-// The coupling loop (DESIGN.md; STYLE.md rule 2): as narrow as preCICE's Participant —
+// The coupling loop (docs/design.md): as narrow as preCICE's Participant —
 // initialize / advance / is_ongoing / finalize — with the schemes behind it. The only module
 // that sees both the fluid and the targets.
 //

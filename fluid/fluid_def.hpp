@@ -1,5 +1,5 @@
 #pragma once
-// FluidDef: every parameter of the PFEM fluid, with its default (STYLE.md rule 4). Validated
+// FluidDef: every parameter of the PFEM fluid, with its default. Validated
 // once, where the case file is read (cases/), and asserted again by the solver.
 
 #include <string>

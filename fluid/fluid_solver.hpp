@@ -1,6 +1,6 @@
 #pragma once
 // The PFEM fluid: one time step is remesh, solve (Picard on the monolithic PSPG system), loads
-// and move (DESIGN.md steps 2, 3, 4 and 6), each part in its own file: volume_correction,
+// and move (docs/design.md, "One time step"), each part in its own file: volume_correction,
 // particle_quality, picard, free_slip, wall_loads and move. It knows the targets only as
 // WallNodes.
 
@@ -68,7 +68,7 @@ class FluidSolver {
   /// Momentum of the particles, with lumped nodal masses, kg m/s per metre.
   Vec2 momentum() const;
 
-  /// Penetration recovery (coupling/ asks the targets, DESIGN.md step 6): f(x0, y0, x, y) gets
+  /// Penetration recovery (coupling/ asks the targets, docs/design.md, "One time step"): f(x0, y0, x, y) gets
   /// every particle's position before (x0, y0) and after (x, y) the last move, m, in
   /// particles() order, may correct x and y in place, and returns how many it moved. The mesh
   /// is not rebuilt: the next step remeshes anyway. Returns f's count.

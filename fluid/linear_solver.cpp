@@ -30,7 +30,7 @@ constexpr int kRestart = 30;
 constexpr int kMaxIterations = 300;
 constexpr int kJacobiSweeps = 2;
 
-/// OpenBLAS threads on 2 cores oversubscribe and spin (STACK.md); the PFEM systems are far too
+/// OpenBLAS threads on 2 cores oversubscribe and spin (measured 10-15 times slower Krylov phases); the PFEM systems are far too
 /// small to gain from them, so BLAS runs on one thread when OpenBLAS is the BLAS in use.
 void use_one_blas_thread() {
   using SetThreads = void (*)(int);
@@ -109,7 +109,7 @@ using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 /// Restarted flexible GMRES (right preconditioned, so that the preconditioner may vary) on the
 /// symmetrically scaled system, with a block upper-triangular preconditioner
 ///   P = [K G; 0 S]: p = S^-1 r_p, then u = K^-1 (r_u - G p),
-/// K^-1 by a few Jacobi sweeps, S the compact Schur Laplacian by CHOLMOD (STACK.md). The
+/// K^-1 by a few Jacobi sweeps, S the compact Schur Laplacian by CHOLMOD. The
 /// preconditioner and the scaling are built at the first solve of a pattern and frozen for the
 /// rest of it (the Picard iterations of a step). A solve that does not converge is handed to
 /// UMFPACK, and so is the rest of that pattern.

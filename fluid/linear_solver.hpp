@@ -1,6 +1,6 @@
 #pragma once
 // The solvers of the monolithic system, behind a small interface so that an iterative or a
-// distributed backend can replace one another (DESIGN.md). SuiteSparse stays in the .cpp.
+// distributed backend can replace one another (docs/design.md). SuiteSparse stays in the .cpp.
 //
 // One system pattern lives from new_pattern() to the next (once per remesh); solve() is called
 // once per Picard iteration with the same pattern and new values.

@@ -1,4 +1,4 @@
-// The only translation unit that includes CGAL (its headers compile slowly, STACK.md).
+// The only translation unit that includes CGAL (its headers take about 10 s a file to compile).
 #include "fluid/mesh.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
@@ -166,7 +166,7 @@ Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
     return g;
   };
 
-  // Which triangles are fluid (DESIGN.md step 2). A triangle of the fluid that the last step
+  // Which triangles are fluid (docs/design.md, "One time step"). A triangle of the fluid that the last step
   // ended with (its centroid inside that domain) stays, unless stretched past twice the alpha
   // radius: so no hole opens inside the fluid or along a wall it touches. A new triangle, outside
   // that domain, bridges a gap: it must pass the alpha test, and span a gap (its height over its

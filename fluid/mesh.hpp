@@ -1,5 +1,5 @@
 #pragma once
-// The fluid domain, rebuilt from scratch every step (DESIGN.md step 2): a Delaunay triangulation
+// The fluid domain, rebuilt from scratch every step (docs/design.md, "One time step"): a Delaunay triangulation
 // of the particles and the wall nodes (CGAL, behind this plain interface), the alpha-shape test,
 // the contact test, the free surface and the fragments.
 

@@ -40,7 +40,7 @@ int remove_at_wall(const Particles& P, const Mesh& mesh, const WallNodes& w, dou
   return count;
 }
 
-// Particle quality control (DESIGN.md step 6), on the mesh at t^n. Of two particles closer than
+// Particle quality control (docs/design.md, "One time step"), on the mesh at t^n. Of two particles closer than
 // gamma h one is removed (an interior one rather than a free-surface one; two free-surface
 // particles merge at their midpoint, so the surface stays put). A particle is added at the
 // centroid of each element larger than (1 + omega) h^2 / 2, and at the midpoint of each free
@@ -192,7 +192,7 @@ int remove_outside(Particles& P, const Box& box) {
   return removed;
 }
 
-// Remesh at t^n, with particle quality control (DESIGN.md steps 2 and 6): removes particles
+// Remesh at t^n, with particle quality control (docs/design.md, "One time step"): removes particles
 // that left the domain, reorders them now and then, meshes, improves, and meshes again if the
 // particles changed.
 Mesh remesh(Particles& P, const Mesh& last, const WallNodes& old_walls, const WallNodes& walls,

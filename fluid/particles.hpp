@@ -1,5 +1,5 @@
 #pragma once
-// Fluid particles as a struct of arrays (DESIGN.md "Data layout"): nothing is allocated per
+// Fluid particles as a struct of arrays (docs/design.md, "Data layout and numbers"): nothing is allocated per
 // particle, and the arrays are kept in spatial (Hilbert) order by the remesher.
 
 #include <cstddef>

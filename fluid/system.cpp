@@ -154,7 +154,7 @@ ElementSystem element_system(const std::array<int, 3>& t, const NodalFields& f,
 
 PspgSystem::PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur)
     : a_(dofs.count, dofs.count), b_(dofs.count) {
-  // The pattern straight from the nodes' neighbours, without triplets (STACK.md: triplets cost
+  // The pattern straight from the nodes' neighbours, without triplets (triplets cost
   // 0.5-1.6 s at 100k). Dofs are numbered node by node in increasing order, so a column's rows
   // come sorted when its node's neighbours are.
   const std::size_t ne = mesh.triangles.size(), nn = dofs.nodes.size();

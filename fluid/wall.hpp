@@ -1,6 +1,6 @@
 #pragma once
 // What the fluid sees of the targets: wall nodes as flat arrays, each tagged with an owner id
-// (DESIGN.md). Nothing here knows what a plate, a beam or a Box2D body is.
+// (docs/design.md). Nothing here knows what a plate, a beam or a Box2D body is.
 
 #include <array>
 #include <cstddef>

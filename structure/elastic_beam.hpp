@@ -1,5 +1,5 @@
 #pragma once
-// An elastic beam of finite thickness (DESIGN.md targets table; issue 5): co-rotational 2D
+// An elastic beam of finite thickness (docs/design.md, the targets): co-rotational 2D
 // Euler-Bernoulli frame elements with a lumped mass, time-integrated by SUNDIALS IDA behind
 // IdaIntegrator. Its wall is the closed outline of the beam: the two faces at +-thickness/2 from
 // the axis and the two end faces. Everything is per metre of depth (2D).

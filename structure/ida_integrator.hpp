@@ -1,5 +1,5 @@
 #pragma once
-// SUNDIALS IDA 6.4 behind a small gannet class (STYLE.md rule 6, as MFEM's linalg/sundials.hpp):
+// SUNDIALS IDA 6.4 behind a small gannet class (as MFEM's linalg/sundials.hpp):
 // a residual F(t, y, y') = 0 on a serial N_Vector with a dense matrix and linear solver. It owns
 // the SUNContext and the IDA memory, checks every return flag, and throws NumericalError naming
 // the failing call. No SUNDIALS header leaks out of ida_integrator.cpp.

@@ -1,5 +1,5 @@
 #pragma once
-// A fixed circular cylinder (DESIGN.md targets table): the fluid flows around it. Its wall is a
+// A fixed circular cylinder (docs/design.md, the targets): the fluid flows around it. Its wall is a
 // closed polygon of nodes on the circle, mirror-symmetric about the vertical through its centre.
 
 #include <optional>

@@ -1,6 +1,6 @@
 #pragma once
 // A fixed closed outline, a B-spline nose plus straight segments, on a Box2D static chain
-// (DESIGN.md targets table; REFERENCE.md "Pseudo leading edge").
+// (docs/design.md, the targets; docs/validation.md, the cases).
 
 #include <memory>
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// A fixed straight wall on a Box2D static body (DESIGN.md targets table).
+// A fixed straight wall on a Box2D static body (docs/design.md, the targets).
 
 #include <memory>
 #include <optional>

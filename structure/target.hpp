@@ -1,5 +1,5 @@
 #pragma once
-// The target interface (DESIGN.md "The target interface"; STYLE.md rule 1): a handful of
+// The target interface (docs/design.md "The target interface"): a handful of
 // methods, none with a silent default. The fluid never sees this: coupling/ turns a target's
 // wall into fluid::WallNodes and hands the loads back.
 

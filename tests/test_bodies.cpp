@@ -1,5 +1,5 @@
 // Tests of the body shapes (cases/scenario.hpp, cases/case_reader.hpp): the birds of
-// /work/shared/REFERENCE.md, "Geometry of gannet's cases" (Cerquaglia et al. 2017, sec. 4):
+// docs/validation.md, "Geometry of gannet's cases" (Cerquaglia et al. 2017, sec. 4):
 // the hemispherical-ended bird (R = 60 mm, length 3R = 180 mm) and the flat-ended bird of the
 // same width and area (length A/(2R) = 167.12 mm), area 4R^2 + pi R^2/2 = 0.020055 m^2.
 
@@ -21,7 +21,7 @@ namespace gannet::cases {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kR = 0.06;  // m, REFERENCE.md
+constexpr double kR = 0.06;  // m, docs/validation.md
 
 BodyDef hemi() {
   BodyDef b;
@@ -42,7 +42,7 @@ BodyDef flat() {
 }
 
 TEST(Bodies, FlatAndHemiHaveTheReferenceArea) {
-  // REFERENCE.md: area 4R^2 + pi R^2/2 = 0.020055 m^2 for both birds (4 significant digits).
+  // docs/validation.md: area 4R^2 + pi R^2/2 = 0.020055 m^2 for both birds (4 significant digits).
   EXPECT_NEAR(body_area(hemi()), 0.020055, 5e-7);
   EXPECT_NEAR(body_area(flat()), body_area(hemi()), 1e-15);
   EXPECT_NEAR(flat().length, 0.16712, 5e-6);

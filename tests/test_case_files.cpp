@@ -1,4 +1,4 @@
-// Every case file is also a test (STYLE.md rule 10): each cases/*.toml runs for about 10 time
+// Every case file is also a test: each cases/*.toml runs for about 10 time
 // steps through the gannet command, and must exit 0 and write sound output. The case files are
 // found at run time, so a new case is tested without touching this file.
 

@@ -1,6 +1,6 @@
 // Tests of the case reader (cases/case_reader.hpp): every kind of bad input gives an InputError
 // that names the file, the line and the dotted key; the "auto" values follow the formulas of
-// DESIGN.md and the paper; to_toml round-trips exactly.
+// docs/design.md and the paper; to_toml round-trips exactly.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -523,7 +523,7 @@ std::string edge_with_line(int n, const std::string& text) {
 }
 
 TEST_F(CaseReader, LeadingEdgeCaseReadsAndResolves) {
-  // cases/bird_leading_edge.toml: the pseudo leading edge of REFERENCE.md, in m; dt = h/(3 u0)
+  // cases/bird_leading_edge.toml: the pseudo leading edge of docs/validation.md, in m; dt = h/(3 u0)
   // with h = 6 mm, u0 = 100 m/s; the explicit end 4 ms. Tolerance: round-off, 1e-12.
   const CaseDef def = resolve_case(
       read_case_file(fs::path(GANNET_SOURCE_DIR) / "cases" / "bird_leading_edge.toml", {}));

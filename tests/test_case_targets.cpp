@@ -1,4 +1,4 @@
-// Tests of the moving targets in case files (issue 5): [[target]] type = "rigid_body" and
+// Tests of the moving targets in case files: [[target]] type = "rigid_body" and
 // "elastic_beam" with their [[target.monitor]] tables. Valid cases build a Simulation with the
 // right target and round-trip through to_toml; each bad input is an InputError naming the file,
 // the line and the dotted key; `gannet run` writes the targets' report keys into history.csv.

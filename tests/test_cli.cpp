@@ -1,4 +1,4 @@
-// Tests of the gannet command line (cases/main.cpp): its exit codes (DESIGN.md: 0 success,
+// Tests of the gannet command line (cases/main.cpp): its exit codes (0 success,
 // 2 bad input, 3 numerical failure) and its help. Every run here stops within a few steps.
 
 #include <fmt/format.h>
@@ -101,7 +101,7 @@ TEST_F(Cli, RunHelpDocumentsOptionsAndExitCodes) {
 
 }  // namespace
 
-// A step that no smaller time step cures (DESIGN.md exit code 3): with one Picard iteration
+// A step that no smaller time step cures (exit code 3): with one Picard iteration
 // allowed and an unreachable tolerance, the jet's impact step fails at every dt. gannet writes
 // the last good state, says what diverged, where and when, and exits 3.
 TEST_F(Cli, NumericalFailureWritesTheLastGoodStateAndExits3) {

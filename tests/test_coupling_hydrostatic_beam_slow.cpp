@@ -1,4 +1,4 @@
-// A water column at rest on a clamped elastic plate (issue 5): the coupled fluid (PFEM), elastic
+// A water column at rest on a clamped elastic plate: the coupled fluid (PFEM), elastic
 // beam (ElasticBeam on IDA) and rigid side walls settle at the static deflection of a clamped-
 // clamped plate under a uniform load. The plate carries the water's hydrostatic pressure at its
 // foot, rho_w g H, and its own weight, rho_s g t (the beam has the fluid's gravity):

@@ -12,7 +12,7 @@ using namespace gannet::fluid;
 
 namespace {
 
-/// A water block at impact in the bird regime (STACK.md): 16 x 10 particles, h = 1 mm, falling at
+/// A water block at impact in the bird regime: 16 x 10 particles, h = 1 mm, falling at
 /// U = 100 m/s onto a no-slip plate h/3 below it, dt = h/(3U), so tau/dt is about 1.2. The
 /// lattice is jittered by up to 0.1 h so that the triangulation is not degenerate.
 struct ImpactSystem {

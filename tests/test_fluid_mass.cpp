@@ -88,7 +88,7 @@ TEST(FluidMass, CorrectionRestoresTheReferenceArea) {
 // A block 15 h wide and 60 h tall that hits a plate at 10 m/s and spreads over it, with
 // particles added and removed and spray flying off: the reference volumes add up to the initial
 // area at every step (to round-off), and the fluid domain's area stays within 1% of it
-// (REFERENCE.md). The contact alone makes area: the block meets the plate less than
+// (docs/validation.md). The contact alone makes area: the block meets the plate less than
 // contact_distance h away, and that strip becomes fluid at once, 1/3 h over its width here, or
 // 0.56% of the area; so a block much shorter than this could not meet 1% at all.
 TEST(FluidMass, ImpactKeepsTheAreaWithinOnePercent) {

@@ -1,4 +1,4 @@
-// The alpha-shape, the free surface, the fragments and the contact test (DESIGN.md step 2).
+// The alpha-shape, the free surface, the fragments and the contact test (docs/design.md, "One time step").
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// ElasticBeam (issue 5): co-rotational beam elements integrated with IDA, against beam theory.
+// ElasticBeam: co-rotational beam elements integrated with IDA, against beam theory.
 // The beam is aluminium, L = 1 m, thickness 0.02 m, 20 elements, wall nodes every 5 mm. Loads
 // go through set_loads on the wall nodes (a tip load is spread over the end face's nodes) or
 // through gravity. Each test states its reference and its tolerance.

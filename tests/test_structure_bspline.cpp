@@ -1,5 +1,5 @@
 // BSpline: de Boor evaluation, derivatives, arc length and arc-length sampling, against exact
-// geometry (polylines, a straight line, the REFERENCE.md nose whose radius is 8 mm).
+// geometry (polylines, a straight line, the nose of docs/validation.md whose radius is 8 mm).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +11,7 @@ using gannet::Vec2;
 using gannet::structure::BSpline;
 
 namespace {
-// REFERENCE.md "Pseudo leading edge": A = (-40, -100), B = (0, 100), C = (40, -100) mm.
+// docs/validation.md, the pseudo leading edge: A = (-40, -100), B = (0, 100), C = (40, -100) mm.
 BSpline nose() { return BSpline({{-0.040, -0.100}, {0.0, 0.100}, {0.040, -0.100}}, 2); }
 BSpline cubic() {
   return BSpline({{0.0, 0.0}, {0.1, 0.3}, {0.4, 0.35}, {0.5, 0.1}, {0.8, -0.2}, {1.0, 0.0}}, 3);

@@ -1,4 +1,4 @@
-// RigidLeadingEdge: the REFERENCE.md pseudo leading edge (nose A, B, C; straight C -> D -> A).
+// RigidLeadingEdge: the pseudo leading edge of docs/validation.md (nose A, B, C; straight C -> D -> A).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Penetration recovery (issue 4): a particle whose move crosses a target's wall goes back to the
+// Penetration recovery: a particle whose move crosses a target's wall goes back to the
 // fluid side, `clearance` off the wall; the others are left exactly where they are.
 #include <gtest/gtest.h>
 

@@ -242,7 +242,7 @@ Studies::WallProfile Studies::wall_profile(const Run& r, std::string header) con
 /// slides along the plate, so the run compared with it is the jet with free slip (`slip`).
 /// The case's own no-slip run is reported beside it: at Re = 2e5 its boundary layer is far
 /// thinner than h, and no slip puts it in the first triangles, whose spurious divergence makes
-/// node-to-node wall-pressure noise of order rho u0 h/dt that does not fall with h (README).
+/// node-to-node wall-pressure noise of order rho u0 h/dt that does not fall with h (docs/validation.md).
 void Studies::profile(std::size_t slip, std::size_t no_slip) {
   const std::string name = fmt::format("pressure profile at T/2, |x| < {:g} L", kProfileRange);
   const std::string ref = "exact steady planar jet (planar_jet_pressure_profile.csv)";

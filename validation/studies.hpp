@@ -1,5 +1,5 @@
 #pragma once
-// The studies of `gannet validate` (README "Validation: gannet validate"; REFERENCE.md), and the
+// The studies of `gannet validate` (docs/validation.md), and the
 // context they share: the plan whose runs they measure, and the checks and plots they add. Each
 // family is a file of its own: jets.cpp (speed, similarity, convergence, profile), birds.cpp,
 // gate.cpp, and bookkeeping.cpp (every run).
@@ -17,7 +17,7 @@
 namespace gannet::validation {
 
 // ---------------------------------------------------------------------------------------------
-// The studies' parameters (README "Validation: gannet validate"; REFERENCE.md).
+// The studies' parameters (docs/validation.md).
 
 inline const std::vector<double> kSpeeds{10.0, 25.0, 50.0, 100.0, 200.0, 400.0};  ///< m/s
 inline const std::vector<double> kQuickSpeeds{10.0, 100.0};                       ///< m/s
@@ -27,17 +27,17 @@ constexpr int kSpacing = 20;                            ///< L/h of the speed an
 constexpr double kConvergenceSpeed = 10.0;              ///< m/s
 constexpr double kProfileSpeed = 10.0;                  ///< m/s
 constexpr double kPlateauFrom = 0.3, kPlateauTo = 0.7;  ///< the plateau window, multiples of T
-constexpr double kPlateauTolerance = 0.03;              ///< REFERENCE.md: within 3% of ½ rho u0²
-constexpr double kStagnationTolerance = 0.10;           ///< REFERENCE.md: p_S within 10%
+constexpr double kPlateauTolerance = 0.03;              ///< docs/validation.md: within 3% of ½ rho u0²
+constexpr double kStagnationTolerance = 0.10;           ///< docs/validation.md: p_S within 10%
 constexpr double kSimilarityTolerance = 0.03;   ///< largest plateau difference, of ½ rho u0²
 constexpr double kProfileRange = 1.5;           ///< |x| < 1.5 L
 constexpr double kProfileTolerance = 0.10;      ///< of p0 = ½ rho u0²
-constexpr double kAreaTolerance = 0.01;         ///< REFERENCE.md: area within 1%
+constexpr double kAreaTolerance = 0.01;         ///< docs/validation.md: area within 1%
 constexpr double kMomentumTolerance = 0.05;     ///< momentum balance, of rho A u0
 constexpr double kBirdPlateauTolerance = 0.15;  ///< bird plateau within 15% of P_s
 constexpr double kBirdDropLevel = 0.5;          ///< the drop: p/P_s below this
 constexpr double kImpactSkip = 0.05;            ///< the impact peak's window, multiple of T
-constexpr double kWaterSoundSpeed = 1483.0;     ///< c0 of water, m/s (REFERENCE.md, Wilbeck)
+constexpr double kWaterSoundSpeed = 1483.0;     ///< c0 of water, m/s (docs/validation.md, Wilbeck)
 constexpr double kGatePeakXTolerance = 0.15;    ///< horizontal tip peak, of the experiment's
 constexpr double kGatePeakYTolerance = 0.25;    ///< vertical tip peak, of the experiment's
 constexpr double kGateTimeTolerance = 0.03;     ///< time of the horizontal peak, s

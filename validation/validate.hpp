@@ -1,7 +1,7 @@
 #pragma once
-// `gannet validate`: runs the validation studies of REFERENCE.md as child `gannet run`
+// `gannet validate`: runs the validation studies of docs/validation.md as child `gannet run`
 // processes, measures them against their references, and writes a PNG and its CSV per study and
-// report.md into an output folder (README "Validation: gannet validate").
+// report.md into an output folder (docs/validation.md).
 
 #include <filesystem>
 #include <string>
@@ -20,7 +20,7 @@ std::vector<std::string> select_studies(const std::vector<std::string>& names, b
 struct ValidateOptions {
   std::vector<std::string> studies;              ///< empty: every study (see select_studies)
   bool quick = false;                            ///< the reduced set for CI
-  std::filesystem::path out_dir = "validation";  ///< created if needed; must be writable
+  std::filesystem::path out_dir = "validation_out";  ///< created if needed; must be writable
   unsigned jobs = 0;                             ///< parallel runs, >= 1; 0: the number of cores
   std::string program = "/proc/self/exe";        ///< the gannet executable the runs use
   std::string command;                           ///< the command line, for the report
