@@ -130,7 +130,8 @@ struct Controller {
         } else if (hold > 0) {
           --hold;
         }
-        if (hold == 0 && dt_try < nominal) dt_try = std::min(nominal, 2.0 * dt_try), hold = g_hold_steps;
+        if (hold == 0 && dt_try < nominal)
+          dt_try = std::min(nominal, 2.0 * dt_try), hold = g_hold_steps;
         return s;
       } catch (const gannet::NumericalError&) {
         if (attempt == 4) throw;
@@ -210,17 +211,21 @@ void BM_FluidStep(benchmark::State& state, const std::string& name, Case (*make)
   state.counters["particles"] = avg(particles);
   state.counters["dofs"] = avg(dofs);
   state.counters["krylov_per_picard"] = krylov / picard;  // FGMRES iterations per solve
-  state.counters["fallbacks"] = fallbacks;  // solves handed from FGMRES to UMFPACK
-  state.counters["retries"] = retries;      // halvings of dt in the timed steps
+  state.counters["fallbacks"] = fallbacks;                // solves handed from FGMRES to UMFPACK
+  state.counters["retries"] = retries;                    // halvings of dt in the timed steps
   state.counters["warmup_retries"] = warmup_retries;
 
   const double n = static_cast<double>(state.iterations());
-  g_measured[name] = {particles / n, wall / n, 1e3 * (assemble + solve) / picard, wall / nominal_steps,
-                      picard / n};
+  g_measured[name] = {particles / n, wall / n, 1e3 * (assemble + solve) / picard,
+                      wall / nominal_steps, picard / n};
 }
 
-Case block10k() { return block(100); }
-Case block100k() { return block(316); }
+Case block10k() {
+  return block(100);
+}
+Case block100k() {
+  return block(316);
+}
 
 /// Registers every case with each solver, as "<case>/<solver>".
 void register_cases() {
@@ -232,13 +237,15 @@ void register_cases() {
     Case (*make)();
     int umfpack_steps, fgmres_steps;
   };
-  const Entry cases[] = {{"jet", jet, 20, 20}, {"block10k", block10k, 10, 10}, {"block100k", block100k, 3, 8}};
-  const std::pair<const char*, LinearSolverKind> solvers[] = {{"umfpack", LinearSolverKind::umfpack},
-                                                              {"fgmres", LinearSolverKind::fgmres}};
+  const Entry cases[] = {
+      {"jet", jet, 20, 20}, {"block10k", block10k, 10, 10}, {"block100k", block100k, 3, 8}};
+  const std::pair<const char*, LinearSolverKind> solvers[] = {
+      {"umfpack", LinearSolverKind::umfpack}, {"fgmres", LinearSolverKind::fgmres}};
   for (const Entry& c : cases)
     for (const auto& [solver, kind] : solvers) {
       const std::string name = std::string(c.name) + "/" + solver;
-      benchmark::RegisterBenchmark(("BM_FluidStep/" + name).c_str(), BM_FluidStep, name, c.make, kind)
+      benchmark::RegisterBenchmark(("BM_FluidStep/" + name).c_str(), BM_FluidStep, name, c.make,
+                                   kind)
           ->Iterations(kind == LinearSolverKind::umfpack ? c.umfpack_steps : c.fgmres_steps)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
@@ -267,15 +274,20 @@ int main(int argc, char** argv) {
 
   std::printf("\nTargets (step time: wall time of FluidSolver::step, failed attempts included):\n");
   for (const char* solver : {"umfpack", "fgmres"}) {
-    const auto measured = [&](const char* c) { return g_measured.find(std::string(c) + "/" + solver); };
+    const auto measured = [&](const char* c) {
+      return g_measured.find(std::string(c) + "/" + solver);
+    };
     if (auto it = measured("jet"); it != g_measured.end())
-      std::printf("  %s, jet, %.0f particles: %.2f ms per Picard iteration (target <= %.1f ms): %s\n",
-                  solver, it->second.particles, it->second.picard_ms, kTargetPicardMs,
-                  it->second.picard_ms <= kTargetPicardMs ? "met" : "NOT met");
+      std::printf(
+          "  %s, jet, %.0f particles: %.2f ms per Picard iteration (target <= %.1f ms): %s\n",
+          solver, it->second.particles, it->second.picard_ms, kTargetPicardMs,
+          it->second.picard_ms <= kTargetPicardMs ? "met" : "NOT met");
     const auto a = measured("block10k"), b = measured("block100k");
     if (a != g_measured.end() && b != g_measured.end()) {
       const double ratio = b->second.particles / a->second.particles;
-      const auto growth = [&](double big, double small) { return std::log(big / small) / std::log(ratio); };
+      const auto growth = [&](double big, double small) {
+        return std::log(big / small) / std::log(ratio);
+      };
       const double per_nominal = growth(b->second.nominal_step_s, a->second.nominal_step_s);
       std::printf(
           "  %s, growth 10k -> 100k over %.0f / %.0f particles, hold_steps = %d:\n"

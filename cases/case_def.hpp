@@ -16,7 +16,7 @@ namespace gannet::cases {
 
 /// A fluid body: the particles seeded at t = 0.
 struct BodyDef {
-  std::string name;           ///< unique among bodies; addressed by --set body.<name>.<key>
+  std::string name;  ///< unique among bodies; addressed by --set body.<name>.<key>
   /// "rectangle" (keys center, size), "bird_hemi" or "bird_flat" (keys tip, radius, length and
   /// optionally direction). bird_hemi: a semicircular nose of radius R facing `direction`, then
   /// a straight part, area 2R(length - R) + pi R^2/2; bird_flat: a 2R x length rectangle.
@@ -34,9 +34,9 @@ struct BodyDef {
 /// A target: what the fluid hits. Its parameters are its type's own definition struct, read
 /// by the type's registration (cases/target_registry.hpp, cases/targets/).
 struct TargetDef {
-  std::string name;      ///< unique among targets; history columns <name>.<key>
-  std::string type;      ///< a registered type: "rigid_plate", "rigid_leading_edge", "rigid_body", ...
-  std::any def;          ///< the type's definition, e.g. structure::RigidPlateDef; see as()
+  std::string name;  ///< unique among targets; history columns <name>.<key>
+  std::string type;  ///< a registered type: "rigid_plate", "rigid_leading_edge", "rigid_body", ...
+  std::any def;      ///< the type's definition, e.g. structure::RigidPlateDef; see as()
   SourceLocation where;  ///< where the [[target]] table starts
 
   /// The definition as its type's struct. @pre Def is the type's struct (else std::bad_any_cast).
@@ -59,18 +59,18 @@ struct ProbeDef {
 };
 
 struct TimeDef {
-  std::optional<double> dt;    ///< time step, s; nullopt = "auto": h / (3 u0)
-  std::optional<double> end;   ///< end time, s; nullopt = "auto": first contact + 1.2 H/u0
-  int max_retries = 4;         ///< halvings of dt tried on a failed step before exit 3
-  int hold_steps = 4;          ///< accepted steps at a reduced dt before it doubles back
+  std::optional<double> dt;   ///< time step, s; nullopt = "auto": h / (3 u0)
+  std::optional<double> end;  ///< end time, s; nullopt = "auto": first contact + 1.2 H/u0
+  int max_retries = 4;        ///< halvings of dt tried on a failed step before exit 3
+  int hold_steps = 4;         ///< accepted steps at a reduced dt before it doubles back
 };
 
 struct OutputDef {
-  double vtk_interval = 0.0;   ///< s between fluid.pvd/targets.pvd frames; 0 = first and last only
-  bool progress = true;        ///< print a progress line to stderr
-  bool render = false;         ///< render the frames (render/frame_*.png, animation) after the run
+  double vtk_interval = 0.0;  ///< s between fluid.pvd/targets.pvd frames; 0 = first and last only
+  bool progress = true;       ///< print a progress line to stderr
+  bool render = false;        ///< render the frames (render/frame_*.png, animation) after the run
   std::string render_field = "pressure";  ///< "pressure", "velocity" or "fragment"
-  int render_every = 1;        ///< render every N-th VTK frame (>= 1)
+  int render_every = 1;                   ///< render every N-th VTK frame (>= 1)
 };
 
 /// [coupling]: how the fluid and the targets exchange data within a step.
@@ -78,22 +78,22 @@ struct CouplingDef {
   /// "one_way" (rigid fixed targets), "explicit" (one exchange per step, the wall predicted),
   /// "implicit" (Gauss-Seidel iterations with Aitken relaxation) or "iqn_ils" (with IQN-ILS)
   std::string scheme = "one_way";
-  double omega = 0.5;        ///< implicit, iqn_ils: relaxation of the first iteration, in (0, 1]
-  double tolerance = 1.0e-6; ///< implicit, iqn_ils: relative interface residual, in (0, 1)
-  int max_iterations = 20;   ///< implicit, iqn_ils: coupling iterations per step, >= 1
-  int reuse = 5;             ///< iqn_ils: past steps whose columns are reused, >= 0
+  double omega = 0.5;         ///< implicit, iqn_ils: relaxation of the first iteration, in (0, 1]
+  double tolerance = 1.0e-6;  ///< implicit, iqn_ils: relative interface residual, in (0, 1)
+  int max_iterations = 20;    ///< implicit, iqn_ils: coupling iterations per step, >= 1
+  int reuse = 5;              ///< iqn_ils: past steps whose columns are reused, >= 0
 };
 
 struct CaseDef {
-  std::string name = "case";   ///< [case] name
-  std::string description;     ///< [case] description, for people
-  std::string source;          ///< the case file's path, or "<default>"
-  fluid::FluidDef fluid;       ///< [fluid] and [solver]
+  std::string name = "case";          ///< [case] name
+  std::string description;            ///< [case] description, for people
+  std::string source;                 ///< the case file's path, or "<default>"
+  fluid::FluidDef fluid;              ///< [fluid] and [solver]
   bool scaling_velocity_auto = true;  ///< [fluid] scaling_velocity = "auto": the impact speed
   std::vector<BodyDef> bodies;
   std::vector<TargetDef> targets;
   std::vector<ProbeDef> probes;
-  bool domain_auto = true;     ///< [domain] box = "auto": bodies and targets, grown on each side
+  bool domain_auto = true;  ///< [domain] box = "auto": bodies and targets, grown on each side
   TimeDef time;
   OutputDef output;
   CouplingDef coupling;

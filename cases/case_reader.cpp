@@ -28,7 +28,8 @@ std::vector<TableSchema> schema() {
   std::vector<std::string> target_keys{"name", "type"};
   for (const RegisteredTarget& t : target_types())
     for (const std::string& key : t.keys)
-      if (std::find(target_keys.begin(), target_keys.end(), key) == target_keys.end()) target_keys.push_back(key);
+      if (std::find(target_keys.begin(), target_keys.end(), key) == target_keys.end())
+        target_keys.push_back(key);
   return {
       {"case", false, {"name", "description"}},
       {"fluid",
@@ -40,7 +41,9 @@ std::vector<TableSchema> schema() {
       {"domain", false, {"box"}},
       {"coupling", false, {"scheme", "omega", "tolerance", "max_iterations", "reuse"}},
       {"output", false, {"vtk_interval", "progress", "render", "render_field", "render_every"}},
-      {"body", true, {"name", "shape", "center", "size", "tip", "radius", "length", "direction", "velocity"}},
+      {"body",
+       true,
+       {"name", "shape", "center", "size", "tip", "radius", "length", "direction", "velocity"}},
       {"target", true, std::move(target_keys)},
       {"probe", true, {"name", "type", "target", "at", "times"}},
   };
@@ -51,7 +54,8 @@ std::vector<TableSchema> schema() {
 
 class Reader {
  public:
-  Reader(std::string source, std::vector<TableSchema> schema) : source_(std::move(source)), schema_(std::move(schema)) {}
+  Reader(std::string source, std::vector<TableSchema> schema)
+      : source_(std::move(source)), schema_(std::move(schema)) {}
 
   CaseDef read(const CaseDocument& doc, const std::string& default_name) const {
     doc.check_tables(schema_);
@@ -74,7 +78,8 @@ class Reader {
 
  private:
   const TableSchema& table(std::string_view name) const {
-    return *std::find_if(schema_.begin(), schema_.end(), [&](const TableSchema& t) { return t.name == name; });
+    return *std::find_if(schema_.begin(), schema_.end(),
+                         [&](const TableSchema& t) { return t.name == name; });
   }
 
   // The tables.
@@ -99,13 +104,14 @@ class Reader {
     f.contact_distance =
         s.number("contact_distance", f.contact_distance, kPositive, "multiples of h", "0.4");
     if (!below_alpha.contains(f.contact_distance))
-      throw InputError(s.has("contact_distance") ? s.where("contact_distance")
-                       : s.has("alpha")          ? s.where("alpha")
-                                                 : SourceLocation{source_, 0},
-                       s.dotted("contact_distance"),
-                       fmt::format("must be {} (below alpha = {}), not {}", below_alpha.describe(), f.alpha,
-                                   f.contact_distance),
-                       "Set contact_distance below alpha, e.g. contact_distance = 0.4 with alpha = 1.2");
+      throw InputError(
+          s.has("contact_distance") ? s.where("contact_distance")
+          : s.has("alpha")          ? s.where("alpha")
+                                    : SourceLocation{source_, 0},
+          s.dotted("contact_distance"),
+          fmt::format("must be {} (below alpha = {}), not {}", below_alpha.describe(), f.alpha,
+                      f.contact_distance),
+          "Set contact_distance below alpha, e.g. contact_distance = 0.4 with alpha = 1.2");
     f.mass_correction = s.number("mass_correction", f.mass_correction, kUnitClosed, "", "0.2");
     const std::optional<double> u = s.number_or_auto("scaling_velocity", kPositive, "m/s", "10.0");
     def.scaling_velocity_auto = !u.has_value();
@@ -138,10 +144,14 @@ class Reader {
         "Write box = [[xmin, ymin], [xmax, ymax]] in m, e.g. "
         "box = [[-0.3, -0.2], [0.3, 0.3]], or box = \"auto\"";
     if (!corners || corners->size() != 2)
-      s.fail_at("box", fmt::format("must be [[xmin, ymin], [xmax, ymax]] in m or \"auto\", not {}", s.show("box")), fix);
+      s.fail_at("box",
+                fmt::format("must be [[xmin, ymin], [xmax, ymax]] in m or \"auto\", not {}",
+                            s.show("box")),
+                fix);
     const Vec2 lo = (*corners)[0], hi = (*corners)[1];
     if (!(lo.x < hi.x && lo.y < hi.y))
-      s.fail_at("box", fmt::format("must have xmin < xmax and ymin < ymax, not {}", s.show("box")), fix);
+      s.fail_at("box", fmt::format("must have xmin < xmax and ymin < ymax, not {}", s.show("box")),
+                fix);
     def.fluid.domain = {lo, hi};
   }
 
@@ -164,9 +174,10 @@ class Reader {
   /// The keys of each body shape, for messages.
   static std::string shape_keys(const std::string& shape) {
     return shape == "rectangle" ? "a rectangle body takes center and size"
-                                : fmt::format("a {} body takes tip, radius, length and optionally "
-                                              "direction",
-                                              shape);
+                                : fmt::format(
+                                      "a {} body takes tip, radius, length and optionally "
+                                      "direction",
+                                      shape);
   }
 
   void read_bodies(const CaseDocument& doc, CaseDef& def) const {
@@ -178,11 +189,12 @@ class Reader {
       const bool rectangle = b.shape == "rectangle";
       const std::string keys = shape_keys(b.shape);
       // Keys of the other shapes are errors, not silently ignored.
-      for (std::string_view key : rectangle ? std::vector<std::string_view>{"tip", "radius", "length",
-                                                                            "direction"}
-                                            : std::vector<std::string_view>{"center", "size"})
+      for (std::string_view key :
+           rectangle ? std::vector<std::string_view>{"tip", "radius", "length", "direction"}
+                     : std::vector<std::string_view>{"center", "size"})
         if (s.has(key))
-          s.fail_at(key, fmt::format("is not used by a {} body ({})", b.shape, keys), fmt::format("Remove it: {}", keys));
+          s.fail_at(key, fmt::format("is not used by a {} body ({})", b.shape, keys),
+                    fmt::format("Remove it: {}", keys));
       // A missing key: the message names the keys the shape needs.
       auto need = [&](std::string_view key, std::string_view example) {
         if (!s.has(key)) s.missing(key, example, keys);
@@ -193,8 +205,9 @@ class Reader {
         b.center = s.vec2("center", std::nullopt, "m", "[0.0, 0.051]");
         b.size = s.vec2("size", std::nullopt, "m", "[0.020, 0.100]");
         if (!(b.size.x > 0.0 && b.size.y > 0.0))
-          s.fail_at("size", fmt::format("must be positive (width, height) in m, not {}", s.show("size")),
-                  "Set size = [width, height], e.g. size = [0.020, 0.100]");
+          s.fail_at("size",
+                    fmt::format("must be positive (width, height) in m, not {}", s.show("size")),
+                    "Set size = [width, height], e.g. size = [0.020, 0.100]");
       } else {
         need("tip", "[0.0, 0.075]");
         need("radius", "0.06");
@@ -204,21 +217,20 @@ class Reader {
         b.length = s.number("length", std::nullopt, kPositive, "m", "0.18");
         if (b.shape == "bird_hemi" && !(b.length >= 2.0 * b.radius))
           s.fail_at("length",
-                  fmt::format("must be at least 2 radius = {} m for a bird_hemi (a nose of "
-                              "radius R, then a straight part), not {}",
-                              2.0 * b.radius, b.length),
-                  fmt::format("Set length >= 2 radius, e.g. length = {} (3 R)", 3.0 * b.radius));
+                    fmt::format("must be at least 2 radius = {} m for a bird_hemi (a nose of "
+                                "radius R, then a straight part), not {}",
+                                2.0 * b.radius, b.length),
+                    fmt::format("Set length >= 2 radius, e.g. length = {} (3 R)", 3.0 * b.radius));
         b.direction = s.vec2("direction", b.direction, "", "[0.0, -1.0]");
         if (!(norm(b.direction) > 0.0))
           s.fail_at("direction", "must not be the zero vector",
-                  "Set direction to where the nose points, e.g. direction = [0.0, -1.0]");
+                    "Set direction to where the nose points, e.g. direction = [0.0, -1.0]");
       }
       b.velocity = s.vec2("velocity", b.velocity, "m/s", "[0.0, -10.0]");
       def.bodies.push_back(std::move(b));
     }
     if (def.bodies.empty())
-      throw InputError(doc.where("body"), "body",
-                       "the case has no [[body]]: there is no fluid",
+      throw InputError(doc.where("body"), "body", "the case has no [[body]]: there is no fluid",
                        "Add a [[body]] with name, shape, center and size");
   }
 
@@ -251,7 +263,8 @@ class Reader {
       const std::string keys = fmt::format("a {} takes {}", t.type, fmt::join(type.keys, ", "));
       // Keys of the other types are errors, not silently ignored.
       for (const std::string& k : s.keys())
-        if (k != "name" && k != "type" && std::find(type.keys.begin(), type.keys.end(), k) == type.keys.end())
+        if (k != "name" && k != "type" &&
+            std::find(type.keys.begin(), type.keys.end(), k) == type.keys.end())
           s.fail_at(k, fmt::format("is not used by a {} target ({})", t.type, keys),
                     "Remove it, or set type to the target type it belongs to");
       t.def = type.read(s, context);
@@ -276,25 +289,28 @@ class Reader {
         std::vector<std::string> names;
         for (const TargetDef& t : def.targets) names.push_back(t.name);
         s.fail_at("target",
-                fmt::format("names no target: '{}'; the targets are: {}", p.target,
-                            names.empty() ? "(none)" : fmt::format("{}", fmt::join(names, ", "))),
-                "Set target to the name of a [[target]]");
+                  fmt::format("names no target: '{}'; the targets are: {}", p.target,
+                              names.empty() ? "(none)" : fmt::format("{}", fmt::join(names, ", "))),
+                  "Set target to the name of a [[target]]");
       }
       const bool point = p.type == "point";
       const std::string_view unused = point ? "times" : "at";
       if (s.has(unused))
         s.fail_at(unused, fmt::format("is not used by a {} probe", p.type),
-                "Remove it: a point probe takes `at`, a line probe `times`");
+                  "Remove it: a point probe takes `at`, a line probe `times`");
       if (point) {
         p.at = s.vec2("at", std::nullopt, "m", "[0.0, 0.0]");
       } else {
         if (!s.has("times")) s.missing("times", "[0.005]");
         const std::optional<std::vector<double>> times = s.try_numbers("times");
         const bool ok = times && !times->empty() &&
-                        std::all_of(times->begin(), times->end(), [](double t) { return kNonNegative.contains(t); });
+                        std::all_of(times->begin(), times->end(),
+                                    [](double t) { return kNonNegative.contains(t); });
         if (!ok)
-          s.fail_at("times", fmt::format("must be a non-empty array of times >= 0 in s, not {}", s.show("times")),
-                    "Write e.g. times = [0.005]");
+          s.fail_at(
+              "times",
+              fmt::format("must be a non-empty array of times >= 0 in s, not {}", s.show("times")),
+              "Write e.g. times = [0.005]");
         p.times = *times;
       }
       def.probes.push_back(std::move(p));
@@ -305,8 +321,8 @@ class Reader {
   std::vector<TableSchema> schema_;
 };
 
-CaseDef read_case_text(const std::string& text, const std::string& source, const std::string& default_name,
-                       const std::vector<std::string>& overrides) {
+CaseDef read_case_text(const std::string& text, const std::string& source,
+                       const std::string& default_name, const std::vector<std::string>& overrides) {
   std::vector<TableSchema> tables = schema();
   CaseDocument doc(text, source);
   for (const std::string& o : overrides) doc.apply_override(o, tables);
@@ -488,8 +504,8 @@ CaseDef resolve_case(CaseDef def) {
 std::string to_toml(const CaseDef& def) {
   const fluid::FluidDef& f = def.fluid;
   TomlWriter w;
-  w.raw(fmt::format("# gannet case {}, every value explicit, read from {}. SI units.\n", toml_quoted(def.name),
-                    toml_quoted(def.source)));
+  w.raw(fmt::format("# gannet case {}, every value explicit, read from {}. SI units.\n",
+                    toml_quoted(def.name), toml_quoted(def.source)));
   w.table("[case]");
   w.line("name", toml_quoted(def.name));
   if (!def.description.empty()) w.line("description", toml_quoted(def.description));
@@ -502,26 +518,35 @@ std::string to_toml(const CaseDef& def) {
   w.line("omega", toml_number(f.omega));
   w.line("gamma", toml_number(f.gamma), "multiple of h");
   w.line("contact_distance", toml_number(f.contact_distance), "multiple of h");
-  w.line("mass_correction", toml_number(f.mass_correction), "fraction of the volume error restored per step");
-  w.line("scaling_velocity", def.scaling_velocity_auto ? "\"auto\"" : toml_number(f.scaling_velocity), "m/s");
-  w.line("wall_condition", f.wall_condition == fluid::WallCondition::no_slip ? "\"no_slip\"" : "\"free_slip\"");
+  w.line("mass_correction", toml_number(f.mass_correction),
+         "fraction of the volume error restored per step");
+  w.line("scaling_velocity",
+         def.scaling_velocity_auto ? "\"auto\"" : toml_number(f.scaling_velocity), "m/s");
+  w.line("wall_condition",
+         f.wall_condition == fluid::WallCondition::no_slip ? "\"no_slip\"" : "\"free_slip\"");
   w.table("[solver]");
   w.line("picard_tolerance", toml_number(f.picard_tolerance));
   w.line("picard_max_iterations", fmt::format("{}", f.picard_max_iterations));
-  w.line("linear_solver", f.linear_solver == fluid::LinearSolverKind::umfpack ? "\"umfpack\"" : "\"fgmres\"");
-  auto number_or_auto = [](const std::optional<double>& v) { return v ? toml_number(*v) : std::string("\"auto\""); };
+  w.line("linear_solver",
+         f.linear_solver == fluid::LinearSolverKind::umfpack ? "\"umfpack\"" : "\"fgmres\"");
+  auto number_or_auto = [](const std::optional<double>& v) {
+    return v ? toml_number(*v) : std::string("\"auto\"");
+  };
   w.table("[time]");
   w.line("dt", number_or_auto(def.time.dt), "s");
   w.line("end", number_or_auto(def.time.end), "s");
   w.line("max_retries", fmt::format("{}", def.time.max_retries));
   w.line("hold_steps", fmt::format("{}", def.time.hold_steps));
   w.table("[domain]");
-  w.line("box", def.domain_auto ? "\"auto\"" : fmt::format("[{}, {}]", toml_vec(f.domain.lo), toml_vec(f.domain.hi)),
+  w.line("box",
+         def.domain_auto ? "\"auto\""
+                         : fmt::format("[{}, {}]", toml_vec(f.domain.lo), toml_vec(f.domain.hi)),
          "m");
   w.table("[coupling]");
   w.line("scheme", toml_quoted(def.coupling.scheme));
   w.line("omega", toml_number(def.coupling.omega), "implicit, iqn_ils: first relaxation");
-  w.line("tolerance", toml_number(def.coupling.tolerance), "implicit, iqn_ils: relative interface residual");
+  w.line("tolerance", toml_number(def.coupling.tolerance),
+         "implicit, iqn_ils: relative interface residual");
   w.line("max_iterations", fmt::format("{}", def.coupling.max_iterations), "implicit, iqn_ils");
   w.line("reuse", fmt::format("{}", def.coupling.reuse), "iqn_ils: past steps reused");
   w.table("[output]");

@@ -13,7 +13,8 @@ namespace gannet::cases {
 
 /// Reads and validates the case file at `path`, after applying `overrides` ("PATH=VALUE", the
 /// value in TOML syntax; an array of tables is addressed by its `name`). Throws InputError.
-CaseDef read_case_file(const std::filesystem::path& path, const std::vector<std::string>& overrides);
+CaseDef read_case_file(const std::filesystem::path& path,
+                       const std::vector<std::string>& overrides);
 
 /// Same as read_case_file for TOML text; `source` names it in messages (e.g. "<default>").
 CaseDef read_case_string(const std::string& text, const std::string& source,

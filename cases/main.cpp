@@ -13,9 +13,9 @@
 #include "cases/case_reader.hpp"
 #include "cases/default_case.hpp"
 #include "cases/runner.hpp"
-#include "validation/validate.hpp"
 #include "common/error.hpp"
 #include "postproc/render.hpp"
+#include "validation/validate.hpp"
 
 namespace {
 
@@ -108,9 +108,10 @@ CLI::App* setup_render(CLI::App& app, RenderCliOptions& opt) {
   render->add_option("run_dir", opt.run_dir, "The output folder of a run (its --out DIR)")
       ->type_name("RUN_DIR")
       ->required();
-  render->add_option("--field", opt.field,
-                     "The colouring of the fluid: pressure (Pa), velocity (magnitude, m/s) or "
-                     "fragment (id)")
+  render
+      ->add_option("--field", opt.field,
+                   "The colouring of the fluid: pressure (Pa), velocity (magnitude, m/s) or "
+                   "fragment (id)")
       ->check(CLI::IsMember({"pressure", "velocity", "fragment"}))
       ->capture_default_str();
   render->add_option("--every", opt.every, "Render every N-th frame of fluid.pvd")
@@ -151,15 +152,16 @@ struct ValidateCliOptions {
   std::vector<std::string> studies;  // empty: all of them
   bool quick = false;
   std::string out_dir = "validation_out";
-  unsigned jobs = 0;                 // 0: the number of cores
+  unsigned jobs = 0;  // 0: the number of cores
 };
 
 CLI::App* setup_validate(CLI::App& app, ValidateCliOptions& opt) {
   CLI::App* validate = app.add_subcommand(
       "validate", "Run the validation studies and write their plots, CSVs and report.md");
-  validate->add_option("study", opt.studies,
-                       fmt::format("The studies to run: {}. Without any, all of them",
-                                   fmt::join(validation::study_names(), ", ")))
+  validate
+      ->add_option("study", opt.studies,
+                   fmt::format("The studies to run: {}. Without any, all of them",
+                               fmt::join(validation::study_names(), ", ")))
       ->type_name("STUDY");
   validate->add_flag("--quick", opt.quick,
                      "The reduced set meant for CI: 10 and 100 m/s, convergence with h = L/10 "

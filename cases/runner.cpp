@@ -28,9 +28,9 @@ using Clock = std::chrono::steady_clock;
 /// A probe resolved to wall-node indices of the fluid's wall arrays.
 struct ResolvedProbe {
   const ProbeDef* def;
-  std::size_t node = 0;                ///< point probe: the wall node nearest `at`
-  std::size_t first = 0, last = 0;     ///< line probe: the target's nodes [first, last)
-  std::size_t next_time = 0;           ///< line probe: index of the next time to write
+  std::size_t node = 0;             ///< point probe: the wall node nearest `at`
+  std::size_t first = 0, last = 0;  ///< line probe: the target's nodes [first, last)
+  std::size_t next_time = 0;        ///< line probe: index of the next time to write
 };
 
 /// Everything a run writes into its output folder (README, "The outputs").
@@ -47,11 +47,15 @@ class RunOutput {
   void record(const coupling::StepReport& r) {
     const auto& fluid = sim_.fluid();
     const double dt = r.dt;
-    std::vector<double> row{static_cast<double>(r.step), sim_.time(), dt,
+    std::vector<double> row{static_cast<double>(r.step),
+                            sim_.time(),
+                            dt,
                             static_cast<double>(fluid.particles().size()),
                             static_cast<double>(fluid.mesh().triangles.size()),
-                            static_cast<double>(fluid.mesh().fragment_count), fluid.area(),
-                            fluid.kinetic_energy(), static_cast<double>(r.fluid.picard_iterations)};
+                            static_cast<double>(fluid.mesh().fragment_count),
+                            fluid.area(),
+                            fluid.kinetic_energy(),
+                            static_cast<double>(r.fluid.picard_iterations)};
     for (const auto& t : sim_.targets())
       for (const auto& rep : t->report()) row.push_back(rep.value);
     const auto& loads = fluid.wall_loads();
@@ -108,8 +112,12 @@ class RunOutput {
       const auto& target = *sim_.targets()[k];
       const auto geometry = target.wall();
       const std::size_t b = sim_.wall_offset(k), e = sim_.wall_offset(k + 1);
-      lines.push_back({target.name(), geometry.x, geometry.y, geometry.closed,
-                       {loads.fx.begin() + b, loads.fx.begin() + e}, {loads.fy.begin() + b, loads.fy.begin() + e}});
+      lines.push_back({target.name(),
+                       geometry.x,
+                       geometry.y,
+                       geometry.closed,
+                       {loads.fx.begin() + b, loads.fx.begin() + e},
+                       {loads.fy.begin() + b, loads.fy.begin() + e}});
     }
     if (!lines.empty()) {
       const std::string targets_file = fmt::format("vtk/targets_{:06d}.vtp", frames_);
@@ -129,8 +137,15 @@ class RunOutput {
 
  private:
   std::vector<std::string> history_columns() const {
-    std::vector<std::string> c{"step", "t", "dt", "particles", "elements", "fragments", "area",
-                               "kinetic_energy", "picard_iterations"};
+    std::vector<std::string> c{"step",
+                               "t",
+                               "dt",
+                               "particles",
+                               "elements",
+                               "fragments",
+                               "area",
+                               "kinetic_energy",
+                               "picard_iterations"};
     for (const auto& t : sim_.targets())
       for (const auto& r : t->report()) c.push_back(t->name() + "." + r.key);
     for (const auto& p : def_.probes)
@@ -166,11 +181,12 @@ class RunOutput {
     std::vector<double> s, x, y, p;
     for (std::size_t j = probe.first; j < probe.last; ++j) {
       s.push_back(j == probe.first ? 0.0
-                                   : s.back() + std::hypot(walls.x[j] - walls.x[j - 1], walls.y[j] - walls.y[j - 1]));
+                                   : s.back() + std::hypot(walls.x[j] - walls.x[j - 1],
+                                                           walls.y[j] - walls.y[j - 1]));
       x.push_back(walls.x[j]), y.push_back(walls.y[j]), p.push_back(loads.p[j]);
     }
-    postproc::write_profile_csv(dir_ / "profiles" / postproc::profile_file_name(probe.def->name, time), s, x,
-                                y, p);
+    postproc::write_profile_csv(
+        dir_ / "profiles" / postproc::profile_file_name(probe.def->name, time), s, x, y, p);
   }
 
   /// Fragment statistics of the current state: t,id,particles,area,cx,cy,vx,vy, with ids that
@@ -188,7 +204,8 @@ class RunOutput {
     }
     const auto& walls = fluid.walls();
     auto X = [&](int n) {
-      return mesh.is_wall(n) ? Vec2{walls.x[n - P.size()], walls.y[n - P.size()]} : Vec2{P.x[n], P.y[n]};
+      return mesh.is_wall(n) ? Vec2{walls.x[n - P.size()], walls.y[n - P.size()]}
+                             : Vec2{P.x[n], P.y[n]};
     };
     for (const auto& t : mesh.triangles) {
       int f = -1;
@@ -202,9 +219,10 @@ class RunOutput {
     std::copy_n(mesh.fragment.begin(), std::min(P.size(), mesh.fragment.size()), fragment.begin());
     const std::vector<int> stable = tracker_.update(P.id, fragment, mesh.fragment_count);
     for (std::size_t f = 0; f < nf; ++f)
-      fragments_ += fmt::format("{},{},{},{},{},{},{},{}\n", sim_.time(), stable[f], count[f], area[f],
-                                area[f] > 0 ? cx[f] / area[f] : 0.0, area[f] > 0 ? cy[f] / area[f] : 0.0,
-                                count[f] > 0 ? vx[f] / count[f] : 0.0, count[f] > 0 ? vy[f] / count[f] : 0.0);
+      fragments_ +=
+          fmt::format("{},{},{},{},{},{},{},{}\n", sim_.time(), stable[f], count[f], area[f],
+                      area[f] > 0 ? cx[f] / area[f] : 0.0, area[f] > 0 ? cy[f] / area[f] : 0.0,
+                      count[f] > 0 ? vx[f] / count[f] : 0.0, count[f] > 0 ? vy[f] / count[f] : 0.0);
     write_file_atomically(dir_ / "fragments.csv", "t,id,particles,area,cx,cy,vx,vy\n" + fragments_);
   }
 
@@ -224,15 +242,17 @@ class RunOutput {
 /// The progress line: steps, simulated time, time per step, ETA.
 class Progress {
  public:
-  Progress(bool enabled, double end_time) : enabled_(enabled), end_(end_time), tty_(::isatty(2) != 0) {}
+  Progress(bool enabled, double end_time)
+      : enabled_(enabled), end_(end_time), tty_(::isatty(2) != 0) {}
   void update(long step, double t, bool last) {
     if (!enabled_) return;
     const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
     if (!last && wall - printed_ < (tty_ ? 0.25 : 5.0)) return;
     printed_ = wall;
     const double eta = t > 0 ? wall * (end_ - t) / t : 0.0;
-    std::fprintf(stderr, "%sstep %6ld  t = %.4e / %.4e s  %7.2f ms/step  ETA %6.1f s%s", tty_ ? "\r" : "",
-                 step, t, end_, 1e3 * wall / static_cast<double>(std::max(step, 1L)), eta,
+    std::fprintf(stderr, "%sstep %6ld  t = %.4e / %.4e s  %7.2f ms/step  ETA %6.1f s%s",
+                 tty_ ? "\r" : "", step, t, end_,
+                 1e3 * wall / static_cast<double>(std::max(step, 1L)), eta,
                  tty_ && !last ? "" : "\n");
     std::fflush(stderr);
     open_line_ = tty_ && !last;
@@ -258,9 +278,10 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec)
-    throw InputError({"--out", 0}, "", fmt::format("cannot create the output folder '{}': {}", out_dir.string(),
-                                                   ec.message()),
-                     "Choose a writable folder with --out DIR");
+    throw InputError(
+        {"--out", 0}, "",
+        fmt::format("cannot create the output folder '{}': {}", out_dir.string(), ec.message()),
+        "Choose a writable folder with --out DIR");
   write_file_atomically(out_dir / "case.resolved.toml", to_toml(def));
 
   auto sim = build_simulation(def);
@@ -277,7 +298,8 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
       output.record(r);
       if (r.retries > 0) {
         progress.end_line();
-        std::fprintf(stderr, "gannet: step %ld (t = %.6g s) was retried with dt = %.4g s; it failed at\n",
+        std::fprintf(stderr,
+                     "gannet: step %ld (t = %.6g s) was retried with dt = %.4g s; it failed at\n",
                      r.step, r.time, r.dt);
         for (const auto& f : r.failures) std::fprintf(stderr, "  %s\n", f.c_str());
       }
@@ -299,8 +321,9 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
     }
   } catch (const NumericalError& e) {
     output.write_frame();
-    std::fprintf(stderr, "\ngannet: numerical failure: %s\n"
-                         "The last good state (t = %.6g s) is written in %s.\n",
+    std::fprintf(stderr,
+                 "\ngannet: numerical failure: %s\n"
+                 "The last good state (t = %.6g s) is written in %s.\n",
                  e.what(), sim->time(), out_dir.string().c_str());
     return kExitNumerical;
   }
@@ -311,14 +334,16 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
     ro.field = postproc::parse_render_field(def.output.render_field);
     ro.every = static_cast<std::size_t>(def.output.render_every);
     const postproc::RenderResult r = postproc::render_run(ro);
-    std::fprintf(stderr, "gannet: rendered %zu frame(s) into %s%s\n", r.frames, (out_dir / "render").string().c_str(),
+    std::fprintf(stderr, "gannet: rendered %zu frame(s) into %s%s\n", r.frames,
+                 (out_dir / "render").string().c_str(),
                  r.animation.empty() ? "" : (", animation " + r.animation.string()).c_str());
   }
-  std::fprintf(stderr,
-               "gannet: %s done: %ld steps to t = %.6g s, %ld retried at a smaller dt, %zu particles put "
-               "back across a wall; results in %s\n",
-               def.name.c_str(), sim->steps(), sim->time(), output.retries(), output.penetrations(),
-               out_dir.string().c_str());
+  std::fprintf(
+      stderr,
+      "gannet: %s done: %ld steps to t = %.6g s, %ld retried at a smaller dt, %zu particles put "
+      "back across a wall; results in %s\n",
+      def.name.c_str(), sim->steps(), sim->time(), output.retries(), output.penetrations(),
+      out_dir.string().c_str());
   return kExitSuccess;
 }
 

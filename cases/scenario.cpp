@@ -122,7 +122,8 @@ double support(const Shape& sh, Vec2 u) {
 double body_area(const BodyDef& b) {
   if (b.shape == "rectangle") return b.size.x * b.size.y;
   if (b.shape == "bird_flat") return 2.0 * b.radius * b.length;
-  if (b.shape == "bird_hemi") return 2.0 * b.radius * (b.length - b.radius) + 0.5 * kPi * b.radius * b.radius;
+  if (b.shape == "bird_hemi")
+    return 2.0 * b.radius * (b.length - b.radius) + 0.5 * kPi * b.radius * b.radius;
   throw std::invalid_argument("unknown body shape " + b.shape);
 }
 
@@ -143,7 +144,8 @@ double body_segment_distance(const BodyDef& b, Vec2 a, Vec2 e) {
   const Shape sh = shape_of(b);
   const Vec2 la = sh.frame.local(a), le = sh.frame.local(e);
   double d = std::numeric_limits<double>::infinity();
-  for (const LocalBox& box : sh.boxes) d = std::min(d, distance_box_segment(local_box(box), la, le));
+  for (const LocalBox& box : sh.boxes)
+    d = std::min(d, distance_box_segment(local_box(box), la, le));
   if (sh.has_disk)
     d = std::min(d, std::max(0.0, distance_to_segment(sh.disk_center, a, e) - sh.disk_radius));
   return d;
@@ -234,7 +236,8 @@ std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
   fluid::Particles particles;
   for (const auto& body : def.bodies) {
     const fluid::Particles P = seed_body(body, h);
-    for (std::size_t i = 0; i < P.size(); ++i) particles.push_back(P.x[i], P.y[i], P.vx[i], P.vy[i]);
+    for (std::size_t i = 0; i < P.size(); ++i)
+      particles.push_back(P.x[i], P.y[i], P.vx[i], P.vy[i]);
   }
   std::vector<std::unique_ptr<structure::Target>> targets;
   for (const auto& t : def.targets) targets.push_back(build_target(t));
@@ -251,8 +254,8 @@ std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
   coupling.tolerance = def.coupling.tolerance;
   coupling.max_iterations = def.coupling.max_iterations;
   coupling.reuse = def.coupling.reuse;
-  return std::make_unique<coupling::Simulation>(coupling, fluid::FluidSolver(def.fluid, std::move(particles)),
-                                                std::move(targets));
+  return std::make_unique<coupling::Simulation>(
+      coupling, fluid::FluidSolver(def.fluid, std::move(particles)), std::move(targets));
 }
 
 }  // namespace gannet::cases

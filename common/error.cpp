@@ -11,8 +11,9 @@ std::string SourceLocation::str() const {
 }
 
 InputError::InputError(SourceLocation where, std::string key, std::string problem, std::string fix)
-    : std::runtime_error(fmt::format("{}: {}{}{}{}", where.str(), key.empty() ? "" : "'" + key + "': ",
-                                     problem, fix.empty() ? "" : ". ", fix)),
+    : std::runtime_error(fmt::format("{}: {}{}{}{}", where.str(),
+                                     key.empty() ? "" : "'" + key + "': ", problem,
+                                     fix.empty() ? "" : ". ", fix)),
       where_(std::move(where)),
       key_(std::move(key)) {}
 

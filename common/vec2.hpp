@@ -9,12 +9,24 @@ struct Vec2 {
   double y = 0.0;
 };
 
-inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
-inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
-inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
-inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
-inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+inline Vec2 operator+(Vec2 a, Vec2 b) {
+  return {a.x + b.x, a.y + b.y};
+}
+inline Vec2 operator-(Vec2 a, Vec2 b) {
+  return {a.x - b.x, a.y - b.y};
+}
+inline Vec2 operator*(double s, Vec2 a) {
+  return {s * a.x, s * a.y};
+}
+inline double dot(Vec2 a, Vec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
+inline double cross(Vec2 a, Vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
+inline double norm(Vec2 a) {
+  return std::hypot(a.x, a.y);
+}
 
 /// The point of the segment [a, b] nearest to p, in the unit of the arguments (a when a == b).
 inline Vec2 nearest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
@@ -26,7 +38,9 @@ inline Vec2 nearest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
 }
 
 /// Distance from point p to the segment [a, b], in the unit of the arguments.
-inline double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) { return norm(p - nearest_on_segment(p, a, b)); }
+inline double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  return norm(p - nearest_on_segment(p, a, b));
+}
 
 /// An axis-aligned box, m.
 struct Box {

@@ -101,8 +101,9 @@ std::size_t Simulation::recover_penetration() {
       moved += t->recover_penetration(x0, y0, x, y, clearance);
       for (std::size_t i = 0; i < x.size(); ++i)
         if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
-          throw NumericalError(fmt::format("target '{}' put a particle back at a non-finite position, from ({:.6g}, {:.6g}) m",
-                                           t->name(), x0[i], y0[i]));
+          throw NumericalError(fmt::format(
+              "target '{}' put a particle back at a non-finite position, from ({:.6g}, {:.6g}) m",
+              t->name(), x0[i], y0[i]));
     }
     return moved;
   });
@@ -250,7 +251,8 @@ StepReport Simulation::advance() {
       } else if (hold_ > 0) {
         --hold_;
       }
-      if (hold_ == 0 && dt_try_ < def_.dt) dt_try_ = std::min(def_.dt, 2.0 * dt_try_), hold_ = def_.hold_steps;
+      if (hold_ == 0 && dt_try_ < def_.dt)
+        dt_try_ = std::min(def_.dt, 2.0 * dt_try_), hold_ = def_.hold_steps;
       return report;
     } catch (const NumericalError& e) {
       // Both sides go back to t^n; the reused columns of IQN-ILS belong to the failed path.

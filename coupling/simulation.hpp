@@ -48,12 +48,12 @@ struct CouplingDef {
 
 /// What one accepted step did.
 struct StepReport {
-  long step = 0;                 ///< 1-based index of the accepted step
-  double time = 0.0;             ///< time at the end of the step, s
-  double dt = 0.0;               ///< the time step taken, s
-  int retries = 0;               ///< halvings of dt this step needed
+  long step = 0;                      ///< 1-based index of the accepted step
+  double time = 0.0;                  ///< time at the end of the step, s
+  double dt = 0.0;                    ///< the time step taken, s
+  int retries = 0;                    ///< halvings of dt this step needed
   std::vector<std::string> failures;  ///< why each retried attempt failed, one line each
-  std::size_t penetrations = 0;  ///< particles put back on the fluid side of a wall
+  std::size_t penetrations = 0;       ///< particles put back on the fluid side of a wall
   int coupling_iterations =
       0;  ///< fluid-structure exchanges of the accepted attempt (1 unless implicit)
   /// Relative interface residual |H(x) - x| / |H(x)| of the last exchange: 0 for one_way; for

@@ -13,7 +13,8 @@ std::string check(const FluidDef& d) {
   if (!positive(d.spacing)) return fmt::format("spacing must be > 0 m, not {}", d.spacing);
   if (!positive(d.alpha)) return fmt::format("alpha must be > 0, not {}", d.alpha);
   if (!positive(d.omega)) return fmt::format("omega must be > 0, not {}", d.omega);
-  if (!(d.gamma > 0.0 && d.gamma < 1.0)) return fmt::format("gamma must be in (0, 1), not {}", d.gamma);
+  if (!(d.gamma > 0.0 && d.gamma < 1.0))
+    return fmt::format("gamma must be in (0, 1), not {}", d.gamma);
   if (!(d.contact_distance > 0.0 && d.contact_distance < d.alpha))
     return fmt::format("contact_distance must be in (0, alpha), not {}", d.contact_distance);
   if (!(d.mass_correction >= 0.0 && d.mass_correction <= 1.0))

@@ -16,15 +16,16 @@ enum class WallCondition { no_slip, free_slip };
 enum class LinearSolverKind { umfpack, fgmres };
 
 struct FluidDef {
-  double density = 1000.0;       ///< rho, kg/m^3 (> 0)
-  double viscosity = 1.0e-3;     ///< mu, Pa s (> 0)
-  Vec2 gravity{0.0, 0.0};        ///< body force per unit mass, m/s^2
-  double spacing = 0.0;          ///< h, the particle spacing, m (> 0, required)
-  double alpha = 1.2;            ///< alpha-shape: keep a triangle whose circumradius < alpha h
-  double omega = 0.5;            ///< add a particle in a triangle of area > (1 + omega) h^2/2
-  double gamma = 0.5;            ///< remove one of two fluid particles closer than gamma h
-  double contact_distance = 0.4; ///< a new triangle bridges a gap only under this times h (> u0 dt / h)
-  double scaling_velocity = 0.0; ///< U of the PSPG tau = h_e/(2U), m/s (> 0)
+  double density = 1000.0;    ///< rho, kg/m^3 (> 0)
+  double viscosity = 1.0e-3;  ///< mu, Pa s (> 0)
+  Vec2 gravity{0.0, 0.0};     ///< body force per unit mass, m/s^2
+  double spacing = 0.0;       ///< h, the particle spacing, m (> 0, required)
+  double alpha = 1.2;         ///< alpha-shape: keep a triangle whose circumradius < alpha h
+  double omega = 0.5;         ///< add a particle in a triangle of area > (1 + omega) h^2/2
+  double gamma = 0.5;         ///< remove one of two fluid particles closer than gamma h
+  double contact_distance =
+      0.4;  ///< a new triangle bridges a gap only under this times h (> u0 dt / h)
+  double scaling_velocity = 0.0;  ///< U of the PSPG tau = h_e/(2U), m/s (> 0)
   /// Mass correction: the fraction of each fragment's area error (its area against the sum of
   /// its particles' reference volumes, Particles::volume) that the continuity equation sets out
   /// to restore per step, 0 to 1. Remeshing creates and destroys area at free surfaces and

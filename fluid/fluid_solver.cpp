@@ -87,7 +87,8 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   clock = Clock::now();
   const std::size_t np = P.size(), nw = walls.size(), nn = np + nw;
   const bool slip = def_.wall_condition == WallCondition::free_slip;
-  const std::vector<Vec2> tangents = slip ? wall_tangents(walls) : std::vector<Vec2>{};  // at t^{n+1}
+  const std::vector<Vec2> tangents =
+      slip ? wall_tangents(walls) : std::vector<Vec2>{};  // at t^{n+1}
   const DofMap dofs = number_dofs(mesh, np, walls, tangents);
   stats.dofs = static_cast<std::size_t>(dofs.count);
   const bool schur = solver_->needs_schur();
@@ -102,7 +103,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   if (slip)
     add_departure_slip(fields, it.ux, it.uy, P, mesh, old_walls, next.loads, next.wall_slip,
                        tangents, dt);
-  const ElementParams element_params{def_.density, def_.viscosity, def_.gravity.x,
+  const ElementParams element_params{def_.density,   def_.viscosity,        def_.gravity.x,
                                      def_.gravity.y, def_.scaling_velocity, dt};
   make_first_guess_valid(fields, mesh, P, it, old_walls, walls, dt);
   Eigen::VectorXd sol = dofs.to_vector(it.ux, it.uy, p_start);
@@ -142,7 +143,8 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
 }
 
 double FluidSolver::area() const {
-  return mesh_area(state_.mesh, state_.particles.x, state_.particles.y, state_.walls.x, state_.walls.y);
+  return mesh_area(state_.mesh, state_.particles.x, state_.particles.y, state_.walls.x,
+                   state_.walls.y);
 }
 
 double FluidSolver::reference_volume() const {

@@ -68,8 +68,8 @@ class FluidSolver {
   /// Momentum of the particles, with lumped nodal masses, kg m/s per metre.
   Vec2 momentum() const;
 
-  /// Penetration recovery (coupling/ asks the targets, docs/design.md, "One time step"): f(x0, y0, x, y) gets
-  /// every particle's position before (x0, y0) and after (x, y) the last move, m, in
+  /// Penetration recovery (coupling/ asks the targets, docs/design.md, "One time step"): f(x0, y0,
+  /// x, y) gets every particle's position before (x0, y0) and after (x, y) the last move, m, in
   /// particles() order, may correct x and y in place, and returns how many it moved. The mesh
   /// is not rebuilt: the next step remeshes anyway. Returns f's count.
   template <class F>

@@ -32,8 +32,9 @@ std::vector<Vec2> wall_tangents(const WallNodes& w) {
 // that was dry at t^n takes the mean slip of the particles it shares triangles with.
 // `tangents` are those of the walls at t^n, w; `wet` and `last_slip` are the wall nodes' at t^n.
 std::vector<double> departure_slip(const Particles& P, const WallNodes& w,
-                                   const std::vector<char>& wet, const std::vector<double>& last_slip,
-                                   const Mesh& mesh, const std::vector<Vec2>& tangents, double dt) {
+                                   const std::vector<char>& wet,
+                                   const std::vector<double>& last_slip, const Mesh& mesh,
+                                   const std::vector<Vec2>& tangents, double dt) {
   const std::size_t np = P.size(), nw = w.size();
   std::vector<double> sum(nw, 0.0), count(nw, 0.0);
   for (const auto& t : mesh.triangles)
@@ -57,7 +58,8 @@ std::vector<double> departure_slip(const Particles& P, const WallNodes& w,
     int upstream = -1;
     double best = 0.0, gap = 0.0;
     for (int k = adjacency.start[j]; k < adjacency.start[j + 1]; ++k) {
-      const auto& seg = w.segments[static_cast<std::size_t>(adjacency.segment[static_cast<std::size_t>(k)])];
+      const auto& seg =
+          w.segments[static_cast<std::size_t>(adjacency.segment[static_cast<std::size_t>(k)])];
       const int other = seg[0] == static_cast<int>(j) ? seg[1] : seg[0];
       const Vec2 d{w.x[other] - w.x[j], w.y[other] - w.y[j]};
       const double along = -(c >= 0.0 ? 1.0 : -1.0) * dot(d, tangents[j]);
@@ -79,7 +81,8 @@ void add_departure_slip(NodalFields& fields, std::vector<double>& ux, std::vecto
                         const std::vector<Vec2>& tangents, double dt) {
   const std::size_t np = P.size(), nw = old_walls.size();
   const std::vector<Vec2> old_t = wall_tangents(old_walls);
-  const std::vector<double> c = departure_slip(P, old_walls, old_loads.wet, last_slip, mesh, old_t, dt);
+  const std::vector<double> c =
+      departure_slip(P, old_walls, old_loads.wet, last_slip, mesh, old_t, dt);
   for (std::size_t j = 0; j < nw; ++j) {
     fields.un[np + j] += c[j] * old_t[j].x, fields.vn[np + j] += c[j] * old_t[j].y;
     ux[np + j] += c[j] * tangents[j].x, uy[np + j] += c[j] * tangents[j].y;

@@ -30,11 +30,13 @@ constexpr int kRestart = 30;
 constexpr int kMaxIterations = 300;
 constexpr int kJacobiSweeps = 2;
 
-/// OpenBLAS threads on 2 cores oversubscribe and spin (measured 10-15 times slower Krylov phases); the PFEM systems are far too
-/// small to gain from them, so BLAS runs on one thread when OpenBLAS is the BLAS in use.
+/// OpenBLAS threads on 2 cores oversubscribe and spin (measured 10-15 times slower Krylov phases);
+/// the PFEM systems are far too small to gain from them, so BLAS runs on one thread when OpenBLAS
+/// is the BLAS in use.
 void use_one_blas_thread() {
   using SetThreads = void (*)(int);
-  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(1);
 }
 
 /// The solvers allocate and free large workspaces at every factorization (UMFPACK) or step
@@ -88,12 +90,13 @@ class UmfpackSolver final : public LinearSolver {
     if (!solved) {
       lu_.factorize(a);
       if (lu_.info() != Eigen::Success)
-        throw NumericalError(fmt::format("{} could not factorize the system ({} unknowns): singular",
-                                         name(), a.rows()));
+        throw NumericalError(fmt::format(
+            "{} could not factorize the system ({} unknowns): singular", name(), a.rows()));
       factorized_ = true;
       ++stats.factorizations;
       x = lu_.solve(b);
-      if (lu_.info() != Eigen::Success) throw NumericalError(fmt::format("{} failed to solve the system", name()));
+      if (lu_.info() != Eigen::Success)
+        throw NumericalError(fmt::format("{} failed to solve the system", name()));
     }
     return stats;
   }
@@ -138,8 +141,10 @@ class FgmresSolver final : public LinearSolver {
                    Eigen::VectorXd& x) override {
     SolveStats stats;
     if (!fallback_ && !frozen_) {
-      if (freeze(a, schur)) ++stats.factorizations;
-      else fallback_ = true;
+      if (freeze(a, schur))
+        ++stats.factorizations;
+      else
+        fallback_ = true;
     }
     if (!fallback_) {
       Eigen::VectorXd y = x;
@@ -192,7 +197,8 @@ class FgmresSolver final : public LinearSolver {
     g_ = velocity_rows(a, p_map_, static_cast<Eigen::Index>(p_dofs_.size()));
     inverse_diagonal_ = k_.diagonal().cwiseInverse();
     scale_.resize(a.rows());
-    for (Eigen::Index i = 0; i < nu; ++i) scale_[u_dofs_[i]] = std::sqrt(std::abs(inverse_diagonal_[i]));
+    for (Eigen::Index i = 0; i < nu; ++i)
+      scale_[u_dofs_[i]] = std::sqrt(std::abs(inverse_diagonal_[i]));
     if (!p_dofs_.empty()) {
       if (schur.rows() != static_cast<Eigen::Index>(p_dofs_.size())) return false;
       cholmod_.analyzePattern(schur);
@@ -200,7 +206,8 @@ class FgmresSolver final : public LinearSolver {
       cholmod_.factorize(schur);
       if (cholmod_.info() != Eigen::Success) return false;
       for (std::size_t i = 0; i < p_dofs_.size(); ++i)
-        scale_[p_dofs_[i]] = 1.0 / std::sqrt(schur.coeff(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+        scale_[p_dofs_[i]] = 1.0 / std::sqrt(schur.coeff(static_cast<Eigen::Index>(i),
+                                                         static_cast<Eigen::Index>(i)));
     }
     frozen_ = inverse_diagonal_.allFinite() && scale_.allFinite();
     return frozen_;
@@ -208,11 +215,13 @@ class FgmresSolver final : public LinearSolver {
 
   /// The block of A on the velocity rows and the columns that col_map maps (to `cols` columns),
   /// by rows. @pre scaled_ and row_source_ hold A's pattern by rows.
-  RowMatrix velocity_rows(const SparseMatrix& a, const std::vector<int>& col_map, Eigen::Index cols) const {
+  RowMatrix velocity_rows(const SparseMatrix& a, const std::vector<int>& col_map,
+                          Eigen::Index cols) const {
     std::vector<int> outer(u_dofs_.size() + 1, 0), inner;
     std::vector<double> values;
     for (std::size_t i = 0; i < u_dofs_.size(); ++i) {
-      for (int k = scaled_.outerIndexPtr()[u_dofs_[i]]; k < scaled_.outerIndexPtr()[u_dofs_[i] + 1]; ++k) {
+      for (int k = scaled_.outerIndexPtr()[u_dofs_[i]]; k < scaled_.outerIndexPtr()[u_dofs_[i] + 1];
+           ++k) {
         const int c = col_map[scaled_.innerIndexPtr()[k]];
         if (c < 0) continue;
         inner.push_back(c), values.push_back(a.valuePtr()[row_source_[k]]);
@@ -236,17 +245,23 @@ class FgmresSolver final : public LinearSolver {
 
   /// z = P^-1 r, both unscaled.
   void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
-    ru_.resize(static_cast<Eigen::Index>(u_dofs_.size())), rp_.resize(static_cast<Eigen::Index>(p_dofs_.size()));
-    for (std::size_t i = 0; i < u_dofs_.size(); ++i) ru_[static_cast<Eigen::Index>(i)] = r[u_dofs_[i]];
-    for (std::size_t i = 0; i < p_dofs_.size(); ++i) rp_[static_cast<Eigen::Index>(i)] = r[p_dofs_[i]];
+    ru_.resize(static_cast<Eigen::Index>(u_dofs_.size())),
+        rp_.resize(static_cast<Eigen::Index>(p_dofs_.size()));
+    for (std::size_t i = 0; i < u_dofs_.size(); ++i)
+      ru_[static_cast<Eigen::Index>(i)] = r[u_dofs_[i]];
+    for (std::size_t i = 0; i < p_dofs_.size(); ++i)
+      rp_[static_cast<Eigen::Index>(i)] = r[p_dofs_[i]];
     if (rp_.size() > 0) {
       zp_ = cholmod_.solve(rp_);
       ru_ -= g_ * zp_;
     }
     zu_ = inverse_diagonal_.cwiseProduct(ru_);
-    for (int sweep = 1; sweep < kJacobiSweeps; ++sweep) zu_ += inverse_diagonal_.cwiseProduct(ru_ - k_ * zu_);
-    for (std::size_t i = 0; i < u_dofs_.size(); ++i) z[u_dofs_[i]] = zu_[static_cast<Eigen::Index>(i)];
-    for (std::size_t i = 0; i < p_dofs_.size(); ++i) z[p_dofs_[i]] = zp_[static_cast<Eigen::Index>(i)];
+    for (int sweep = 1; sweep < kJacobiSweeps; ++sweep)
+      zu_ += inverse_diagonal_.cwiseProduct(ru_ - k_ * zu_);
+    for (std::size_t i = 0; i < u_dofs_.size(); ++i)
+      z[u_dofs_[i]] = zu_[static_cast<Eigen::Index>(i)];
+    for (std::size_t i = 0; i < p_dofs_.size(); ++i)
+      z[p_dofs_[i]] = zp_[static_cast<Eigen::Index>(i)];
   }
 
   /// FGMRES(kRestart) on D A D (D^-1 x) = D b, D = diag(scale_), D A D in scaled_, from the
@@ -337,8 +352,10 @@ std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
 
 SparseMatrix extract_block(const SparseMatrix& a, const std::vector<int>& row_map,
                            const std::vector<int>& col_map, std::vector<int>* source) {
-  const int rows = static_cast<int>(std::count_if(row_map.begin(), row_map.end(), [](int m) { return m >= 0; }));
-  const int cols = static_cast<int>(std::count_if(col_map.begin(), col_map.end(), [](int m) { return m >= 0; }));
+  const int rows =
+      static_cast<int>(std::count_if(row_map.begin(), row_map.end(), [](int m) { return m >= 0; }));
+  const int cols =
+      static_cast<int>(std::count_if(col_map.begin(), col_map.end(), [](int m) { return m >= 0; }));
   std::vector<int> outer(cols + 1, 0), inner;
   std::vector<double> values;
   if (source) source->clear();
@@ -352,8 +369,8 @@ SparseMatrix extract_block(const SparseMatrix& a, const std::vector<int>& row_ma
     }
     outer[col_map[c] + 1] = static_cast<int>(inner.size());
   }
-  return Eigen::Map<const SparseMatrix>(rows, cols, static_cast<Eigen::Index>(inner.size()), outer.data(),
-                                        inner.data(), values.data());
+  return Eigen::Map<const SparseMatrix>(rows, cols, static_cast<Eigen::Index>(inner.size()),
+                                        outer.data(), inner.data(), values.data());
 }
 
 }  // namespace gannet::fluid

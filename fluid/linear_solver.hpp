@@ -18,9 +18,10 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
 /// What one solve cost.
 struct SolveStats {
-  int factorizations = 0;  ///< numerical factorizations: of A, or of the preconditioner's Schur block
-  int iterations = 0;      ///< Krylov iterations (0 for a direct solve)
-  int fallbacks = 0;       ///< solves that an iterative solver handed to UMFPACK
+  int factorizations =
+      0;               ///< numerical factorizations: of A, or of the preconditioner's Schur block
+  int iterations = 0;  ///< Krylov iterations (0 for a direct solve)
+  int fallbacks = 0;   ///< solves that an iterative solver handed to UMFPACK
 };
 
 class LinearSolver {
@@ -35,8 +36,8 @@ class LinearSolver {
   /// pressure Schur approximation on the pressure unknowns in increasing order, read by the first
   /// solve after new_pattern() (empty when needs_schur() is false). Throws NumericalError when it
   /// finds no solution. @pre new_pattern() was called with A's unknowns; A keeps its pattern.
-  virtual SolveStats solve(const SparseMatrix& a, const SparseMatrix& schur, const Eigen::VectorXd& b,
-                           Eigen::VectorXd& x) = 0;
+  virtual SolveStats solve(const SparseMatrix& a, const SparseMatrix& schur,
+                           const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
   /// The backend's name, for logs.
   virtual std::string name() const = 0;
 };

@@ -47,27 +47,35 @@ class UnionFind {
 /// Point location in a set of triangles, on a uniform grid of buckets.
 class DomainLocator {
  public:
-  DomainLocator(const Domain* domain, double cell) : domain_(domain), cell_(cell), tol_(1e-9 * cell) {
+  DomainLocator(const Domain* domain, double cell)
+      : domain_(domain), cell_(cell), tol_(1e-9 * cell) {
     if (!exists()) return;
     lo_ = hi_ = (*domain)[0][0];
     for (const auto& t : *domain)
-      for (const Vec2& p : t) lo_ = {std::min(lo_.x, p.x), std::min(lo_.y, p.y)}, hi_ = {std::max(hi_.x, p.x), std::max(hi_.y, p.y)};
-    nx_ = static_cast<long>((hi_.x - lo_.x) / cell_) + 1, ny_ = static_cast<long>((hi_.y - lo_.y) / cell_) + 1;
+      for (const Vec2& p : t)
+        lo_ = {std::min(lo_.x, p.x), std::min(lo_.y, p.y)},
+        hi_ = {std::max(hi_.x, p.x), std::max(hi_.y, p.y)};
+    nx_ = static_cast<long>((hi_.x - lo_.x) / cell_) + 1,
+    ny_ = static_cast<long>((hi_.y - lo_.y) / cell_) + 1;
     std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx_ * ny_));
     for (std::size_t k = 0; k < domain->size(); ++k) {
       const auto& t = (*domain)[k];
-      const long i0 = index_x(std::min({t[0].x, t[1].x, t[2].x})), i1 = index_x(std::max({t[0].x, t[1].x, t[2].x}));
-      const long j0 = index_y(std::min({t[0].y, t[1].y, t[2].y})), j1 = index_y(std::max({t[0].y, t[1].y, t[2].y}));
+      const long i0 = index_x(std::min({t[0].x, t[1].x, t[2].x})),
+                 i1 = index_x(std::max({t[0].x, t[1].x, t[2].x}));
+      const long j0 = index_y(std::min({t[0].y, t[1].y, t[2].y})),
+                 j1 = index_y(std::max({t[0].y, t[1].y, t[2].y}));
       for (long j = j0; j <= j1; ++j)
         for (long i = i0; i <= i1; ++i) cells[j * nx_ + i].push_back(static_cast<int>(k));
     }
     start_.assign(cells.size() + 1, 0);
-    for (std::size_t c = 0; c < cells.size(); ++c) start_[c + 1] = start_[c] + static_cast<int>(cells[c].size());
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      start_[c + 1] = start_[c] + static_cast<int>(cells[c].size());
     for (const auto& c : cells) items_.insert(items_.end(), c.begin(), c.end());
   }
   bool exists() const { return domain_ != nullptr && !domain_->empty(); }
   bool contains(Vec2 p) const {
-    if (!exists() || p.x < lo_.x - tol_ || p.y < lo_.y - tol_ || p.x > hi_.x + tol_ || p.y > hi_.y + tol_)
+    if (!exists() || p.x < lo_.x - tol_ || p.y < lo_.y - tol_ || p.x > hi_.x + tol_ ||
+        p.y > hi_.y + tol_)
       return false;
     const long c = index_y(p.y) * nx_ + index_x(p.x);
     for (int k = start_[c]; k < start_[c + 1]; ++k) {
@@ -76,14 +84,19 @@ class DomainLocator {
       const double d0 = cross(t[1] - t[0], p - t[0]) / norm(t[1] - t[0]);
       const double d1 = cross(t[2] - t[1], p - t[1]) / norm(t[2] - t[1]);
       const double d2 = cross(t[0] - t[2], p - t[2]) / norm(t[0] - t[2]);
-      if ((d0 >= -tol_ && d1 >= -tol_ && d2 >= -tol_) || (d0 <= tol_ && d1 <= tol_ && d2 <= tol_)) return true;
+      if ((d0 >= -tol_ && d1 >= -tol_ && d2 >= -tol_) || (d0 <= tol_ && d1 <= tol_ && d2 <= tol_))
+        return true;
     }
     return false;
   }
 
  private:
-  long index_x(double x) const { return std::clamp(static_cast<long>((x - lo_.x) / cell_), 0L, nx_ - 1); }
-  long index_y(double y) const { return std::clamp(static_cast<long>((y - lo_.y) / cell_), 0L, ny_ - 1); }
+  long index_x(double x) const {
+    return std::clamp(static_cast<long>((x - lo_.x) / cell_), 0L, nx_ - 1);
+  }
+  long index_y(double y) const {
+    return std::clamp(static_cast<long>((y - lo_.y) / cell_), 0L, ny_ - 1);
+  }
   const Domain* domain_;
   double cell_;
   double tol_;  ///< m: a point this close to a triangle counts as in it
@@ -118,12 +131,16 @@ Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
   mesh.particle_count = np;
   mesh.wall_count = nw;
   const std::size_t nn = np + nw;
-  auto X = [&](int n) { return n < static_cast<int>(np) ? Vec2{px[n], py[n]} : Vec2{wx[n - np], wy[n - np]}; };
+  auto X = [&](int n) {
+    return n < static_cast<int>(np) ? Vec2{px[n], py[n]} : Vec2{wx[n - np], wy[n - np]};
+  };
 
   std::vector<std::pair<Point, int>> points;
   points.reserve(nn);
-  for (std::size_t i = 0; i < np; ++i) points.emplace_back(Point(px[i], py[i]), static_cast<int>(i));
-  for (std::size_t i = 0; i < nw; ++i) points.emplace_back(Point(wx[i], wy[i]), static_cast<int>(np + i));
+  for (std::size_t i = 0; i < np; ++i)
+    points.emplace_back(Point(px[i], py[i]), static_cast<int>(i));
+  for (std::size_t i = 0; i < nw; ++i)
+    points.emplace_back(Point(wx[i], wy[i]), static_cast<int>(np + i));
   Delaunay dt;
   dt.insert(points.begin(), points.end());  // range insertion: spatial sort, then hinted inserts
 
@@ -166,12 +183,12 @@ Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
     return g;
   };
 
-  // Which triangles are fluid (docs/design.md, "One time step"). A triangle of the fluid that the last step
-  // ended with (its centroid inside that domain) stays, unless stretched past twice the alpha
-  // radius: so no hole opens inside the fluid or along a wall it touches. A new triangle, outside
-  // that domain, bridges a gap: it must pass the alpha test, and span a gap (its height over its
-  // longest edge) under the contact distance. That is contact: a body approaching a wall, or
-  // another body, joins it only when it arrives. Without a previous domain (the first mesh) the
+  // Which triangles are fluid (docs/design.md, "One time step"). A triangle of the fluid that the
+  // last step ended with (its centroid inside that domain) stays, unless stretched past twice the
+  // alpha radius: so no hole opens inside the fluid or along a wall it touches. A new triangle,
+  // outside that domain, bridges a gap: it must pass the alpha test, and span a gap (its height
+  // over its longest edge) under the contact distance. That is contact: a body approaching a wall,
+  // or another body, joins it only when it arrives. Without a previous domain (the first mesh) the
   // alpha test alone decides, and fluid-wall triangles must still span less than the contact
   // distance. Triangles made only of wall nodes are never fluid.
   for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) f->info() = -1;
@@ -270,7 +287,10 @@ Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
     int first = -1;
     for (int n : t) {
       if (mesh.is_wall(n) || label[n] >= 0) continue;
-      if (first < 0) first = n; else sets.unite(first, n);
+      if (first < 0)
+        first = n;
+      else
+        sets.unite(first, n);
     }
   }
   mesh.fragment.assign(np, -1);
@@ -289,7 +309,8 @@ std::vector<std::size_t> hilbert_order(const std::vector<double>& x, const std::
   for (std::size_t i = 0; i < x.size(); ++i) points[i] = Point(x[i], y[i]);
   std::vector<std::size_t> order(x.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  using Traits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::Pointer_property_map<Point>::type>;
+  using Traits =
+      CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::Pointer_property_map<Point>::type>;
   CGAL::hilbert_sort(order.begin(), order.end(), Traits(CGAL::make_property_map(points)),
                      CGAL::Hilbert_sort_median_policy());
   return order;

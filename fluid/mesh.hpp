@@ -1,7 +1,7 @@
 #pragma once
-// The fluid domain, rebuilt from scratch every step (docs/design.md, "One time step"): a Delaunay triangulation
-// of the particles and the wall nodes (CGAL, behind this plain interface), the alpha-shape test,
-// the contact test, the free surface and the fragments.
+// The fluid domain, rebuilt from scratch every step (docs/design.md, "One time step"): a Delaunay
+// triangulation of the particles and the wall nodes (CGAL, behind this plain interface), the
+// alpha-shape test, the contact test, the free surface and the fragments.
 
 #include <array>
 #include <cstddef>
@@ -13,9 +13,9 @@ namespace gannet::fluid {
 
 /// Controls of the mesh, all multiples of the particle spacing h.
 struct MeshParams {
-  double h = 0.0;                  ///< particle spacing, m
-  double alpha = 1.2;              ///< keep a triangle whose circumradius < alpha h
-  double contact_distance = 0.4;   ///< a new triangle may bridge a gap only under this times h
+  double h = 0.0;                 ///< particle spacing, m
+  double alpha = 1.2;             ///< keep a triangle whose circumradius < alpha h
+  double contact_distance = 0.4;  ///< a new triangle may bridge a gap only under this times h
 };
 
 /// A fluid domain as triangles in coordinates, m.
@@ -24,13 +24,13 @@ using Domain = std::vector<std::array<Vec2, 3>>;
 /// The kept triangles over nodes [0, particle_count) (particles) then wall nodes.
 struct Mesh {
   std::size_t particle_count = 0;  ///< nodes [0, particle_count) are particles
-  std::size_t wall_count = 0;      ///< nodes [particle_count, particle_count + wall_count) are walls
+  std::size_t wall_count = 0;  ///< nodes [particle_count, particle_count + wall_count) are walls
   std::vector<std::array<int, 3>> triangles;  ///< kept triangles, counter-clockwise
   std::vector<char> free_surface;  ///< per node: a particle on a free boundary edge (p = 0)
   std::vector<std::array<int, 2>> free_edges;  ///< boundary edges that are not wall segments
-  std::vector<char> in_element;    ///< per node: belongs to a kept triangle
-  std::vector<int> fragment;       ///< per particle: its fragment (connected component), or -1
-  int fragment_count = 0;          ///< number of fragments
+  std::vector<char> in_element;                ///< per node: belongs to a kept triangle
+  std::vector<int> fragment;  ///< per particle: its fragment (connected component), or -1
+  int fragment_count = 0;     ///< number of fragments
 
   std::size_t node_count() const { return particle_count + wall_count; }
   bool is_wall(int node) const { return static_cast<std::size_t>(node) >= particle_count; }

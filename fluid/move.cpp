@@ -22,10 +22,12 @@ void move_particles(Particles& P, const Mesh& mesh, const std::vector<double>& u
     }
     const double x_before = P.x[i], y_before = P.y[i];
     P.x[i] += dt * P.vx[i], P.y[i] += dt * P.vy[i];
-    if (!std::isfinite(P.x[i]) || !std::isfinite(P.y[i]) || !std::isfinite(P.vx[i]) || !std::isfinite(P.vy[i]))
-      throw NumericalError(fmt::format("particle {} has a non-finite {} after the move, from {}",
-                                       P.id[i], std::isfinite(P.vx[i]) && std::isfinite(P.vy[i]) ? "position" : "velocity",
-                                       where(x_before, y_before)));
+    if (!std::isfinite(P.x[i]) || !std::isfinite(P.y[i]) || !std::isfinite(P.vx[i]) ||
+        !std::isfinite(P.vy[i]))
+      throw NumericalError(
+          fmt::format("particle {} has a non-finite {} after the move, from {}", P.id[i],
+                      std::isfinite(P.vx[i]) && std::isfinite(P.vy[i]) ? "position" : "velocity",
+                      where(x_before, y_before)));
     std::uint8_t flag = 0;
     if (mesh.free_surface[i]) flag |= kFreeSurface;
     if (mesh.in_element[i]) flag |= kInElement;

@@ -40,10 +40,10 @@ int remove_at_wall(const Particles& P, const Mesh& mesh, const WallNodes& w, dou
   return count;
 }
 
-// Particle quality control (docs/design.md, "One time step"), on the mesh at t^n. Of two particles closer than
-// gamma h one is removed (an interior one rather than a free-surface one; two free-surface
-// particles merge at their midpoint, so the surface stays put). A particle is added at the
-// centroid of each element larger than (1 + omega) h^2 / 2, and at the midpoint of each free
+// Particle quality control (docs/design.md, "One time step"), on the mesh at t^n. Of two particles
+// closer than gamma h one is removed (an interior one rather than a free-surface one; two
+// free-surface particles merge at their midpoint, so the surface stays put). A particle is added at
+// the centroid of each element larger than (1 + omega) h^2 / 2, and at the midpoint of each free
 // boundary edge longer than (1 + omega) h, before stretching makes the alpha test drop it.
 ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNodes& w,
                                   const FluidDef& def) {
@@ -97,7 +97,9 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
   // give its position but not its velocity: the boundary layer is far thinner than h, so the
   // wall's velocity would only brake the fluid that slides along it.
   Particles added;
-  auto position = [&](int n) { return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]}; };
+  auto position = [&](int n) {
+    return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]};
+  };
   const std::vector<double> owned = owned_volumes(mesh, P.x, P.y, w.x, w.y);
   // The new particle takes from each particle of its triangle t what that particle's share of
   // t loses when t is split at the new node (at t's centroid, or on its edge `split`), scaled by
@@ -110,14 +112,16 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
       if (e == split) continue;
       const int n0 = t[e], n1 = t[(e + 1) % 3];
       const Vec2 p0 = position(n0), p1 = position(n1);
-      const double sub = signed_area(p0.x, p0.y, p1.x, p1.y, at.x, at.y) / (particle(n0) + particle(n1) + 1);
+      const double sub =
+          signed_area(p0.x, p0.y, p1.x, p1.y, at.x, at.y) / (particle(n0) + particle(n1) + 1);
       after[e] += sub, after[(e + 1) % 3] += sub;
     }
     double taken = 0.0;
     for (int q = 0; q < 3; ++q) {
       const int n = t[q];
       if (mesh.is_wall(n) || owned[n] <= 0.0) continue;
-      const double give = std::clamp((before - after[q]) * P.volume[n] / owned[n], 0.0, P.volume[n]);
+      const double give =
+          std::clamp((before - after[q]) * P.volume[n] / owned[n], 0.0, P.volume[n]);
       P.volume[n] -= give;
       taken += give;
     }
@@ -143,7 +147,8 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
     for (int n : t)  // its volume comes from every particle of t: none may be leaving
       if (!mesh.is_wall(n) && !keep[n]) return;
     const Vec2 at{x / count, y / count};
-    added.push_back(at.x, at.y, vx / particles, vy / particles, p / particles, take_volume(t, at, split));
+    added.push_back(at.x, at.y, vx / particles, vy / particles, p / particles,
+                    take_volume(t, at, split));
     for (int n : t)
       if (!mesh.is_wall(n)) added.dilatation.back() = P.dilatation[n];
   };
@@ -153,7 +158,8 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
   std::vector<std::pair<int, int>> edge_owner(mesh.free_edges.size(), {-1, -1});
   {
     std::vector<std::vector<int>> edges_at(mesh.node_count());
-    for (std::size_t k = 0; k < mesh.free_edges.size(); ++k) edges_at[mesh.free_edges[k][0]].push_back(static_cast<int>(k));
+    for (std::size_t k = 0; k < mesh.free_edges.size(); ++k)
+      edges_at[mesh.free_edges[k][0]].push_back(static_cast<int>(k));
     for (std::size_t e = 0; e < mesh.triangles.size(); ++e) {
       const auto& t = mesh.triangles[e];
       for (int q = 0; q < 3; ++q)
@@ -201,7 +207,8 @@ Mesh remesh(Particles& P, const Mesh& last, const WallNodes& old_walls, const Wa
   changes.removed += remove_outside(P, def.domain);
   if (step % kReorderInterval == 0) P.permute(hilbert_order(P.x, P.y));
   const MeshParams mesh_params{def.spacing, def.alpha, def.contact_distance};
-  Mesh mesh = build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, &previous);
+  Mesh mesh =
+      build_mesh(P.x, P.y, old_walls.x, old_walls.y, walls.segments, mesh_params, &previous);
   const ParticleChanges improved = improve_particles(P, mesh, old_walls, def);
   changes.added += improved.added, changes.removed += improved.removed;
   changes.at_wall = improved.at_wall;

@@ -1,6 +1,6 @@
 #pragma once
-// Fluid particles as a struct of arrays (docs/design.md, "Data layout and numbers"): nothing is allocated per
-// particle, and the arrays are kept in spatial (Hilbert) order by the remesher.
+// Fluid particles as a struct of arrays (docs/design.md, "Data layout and numbers"): nothing is
+// allocated per particle, and the arrays are kept in spatial (Hilbert) order by the remesher.
 
 #include <cstddef>
 #include <cstdint>

@@ -16,7 +16,8 @@ PicardState start_picard(const Particles& P, const WallNodes& old_walls, const W
   const std::size_t np = P.size(), nw = walls.size(), nn = np + nw;
   PicardState it;
   it.ux.resize(nn), it.uy.resize(nn), it.pr.assign(nn, 0.0);
-  it.rx.assign(nn, 0.0), it.ry.assign(nn, 0.0), it.rx_old.assign(nn, 0.0), it.ry_old.assign(nn, 0.0);
+  it.rx.assign(nn, 0.0), it.ry.assign(nn, 0.0), it.rx_old.assign(nn, 0.0),
+      it.ry_old.assign(nn, 0.0);
   fields = NodalFields{std::vector<double>(nn), std::vector<double>(nn), std::vector<double>(nn),
                        std::vector<double>(nn)};
   p_start.assign(nn, 0.0);
@@ -38,9 +39,11 @@ PicardState start_picard(const Particles& P, const WallNodes& old_walls, const W
 void set_midpoint_configuration(NodalFields& f, const Particles& P, const PicardState& it,
                                 const WallNodes& old_walls, const WallNodes& walls, double dt) {
   const std::size_t np = P.size(), nw = walls.size();
-  for (std::size_t i = 0; i < np; ++i) f.x[i] = P.x[i] + 0.5 * dt * it.ux[i], f.y[i] = P.y[i] + 0.5 * dt * it.uy[i];
+  for (std::size_t i = 0; i < np; ++i)
+    f.x[i] = P.x[i] + 0.5 * dt * it.ux[i], f.y[i] = P.y[i] + 0.5 * dt * it.uy[i];
   for (std::size_t j = 0; j < nw; ++j)
-    f.x[np + j] = 0.5 * (old_walls.x[j] + walls.x[j]), f.y[np + j] = 0.5 * (old_walls.y[j] + walls.y[j]);
+    f.x[np + j] = 0.5 * (old_walls.x[j] + walls.x[j]),
+             f.y[np + j] = 0.5 * (old_walls.y[j] + walls.y[j]);
 }
 
 bool midpoint_configuration_valid(NodalFields& f, const Mesh& mesh, const Particles& P,
@@ -48,7 +51,8 @@ bool midpoint_configuration_valid(NodalFields& f, const Mesh& mesh, const Partic
                                   const WallNodes& walls, double dt) {
   set_midpoint_configuration(f, P, it, old_walls, walls, dt);
   for (const auto& t : mesh.triangles)
-    if (signed_area(f.x[t[0]], f.y[t[0]], f.x[t[1]], f.y[t[1]], f.x[t[2]], f.y[t[2]]) <= 0.0) return false;
+    if (signed_area(f.x[t[0]], f.y[t[0]], f.x[t[1]], f.y[t[1]], f.x[t[2]], f.y[t[2]]) <= 0.0)
+      return false;
   return true;
 }
 
@@ -56,7 +60,9 @@ bool midpoint_configuration_valid(NodalFields& f, const Mesh& mesh, const Partic
 // previous one, halving the last update, at most 4 times; the assembly reports what remains.
 void pull_back_inverted(NodalFields& f, const Mesh& mesh, const Particles& P, PicardState& it,
                         const WallNodes& old_walls, const WallNodes& walls, double dt) {
-  auto configuration_valid = [&] { return midpoint_configuration_valid(f, mesh, P, it, old_walls, walls, dt); };
+  auto configuration_valid = [&] {
+    return midpoint_configuration_valid(f, mesh, P, it, old_walls, walls, dt);
+  };
   for (int back = 0; back < 4 && !configuration_valid(); ++back) {
     it.last_relax *= 0.5;
     for (std::size_t n = 0; n < it.ux.size(); ++n)
@@ -71,7 +77,8 @@ void pull_back_inverted(NodalFields& f, const Mesh& mesh, const Particles& P, Pi
 void make_first_guess_valid(NodalFields& f, const Mesh& mesh, const Particles& P, PicardState& it,
                             const WallNodes& old_walls, const WallNodes& walls, double dt) {
   double scale = 1.0;
-  for (int back = 0; back < 6 && scale > 0.0 && !midpoint_configuration_valid(f, mesh, P, it, old_walls, walls, dt);
+  for (int back = 0; back < 6 && scale > 0.0 &&
+                     !midpoint_configuration_valid(f, mesh, P, it, old_walls, walls, dt);
        ++back) {
     const double next = back == 5 ? 0.0 : 0.5 * scale;
     for (std::size_t i = 0; i < P.size(); ++i) it.ux[i] *= next / scale, it.uy[i] *= next / scale;
@@ -88,7 +95,8 @@ SolveStats solve_system(LinearSolver& solver, const PspgSystem& system, const Do
   for (std::size_t n = 0; n < dofs.nodes.size(); ++n)
     for (int dof : {dofs.nodes[n].u[0], dofs.nodes[n].u[1], dofs.nodes[n].p})
       if (dof >= 0 && !std::isfinite(sol[dof]))
-        throw NumericalError(fmt::format("a non-finite value in the solution near {}", where(f.x[n], f.y[n])));
+        throw NumericalError(
+            fmt::format("a non-finite value in the solution near {}", where(f.x[n], f.y[n])));
   throw NumericalError(fmt::format("{} gave a non-finite solution", solver.name()));
 }
 
@@ -125,7 +133,8 @@ void update_picard(PicardState& it, const Mesh& mesh, const DofMap& dofs,
   it.increment = std::sqrt(change2) / std::max(std::sqrt(size2), velocity_floor);
   it.converged = it.increment < def.picard_tolerance;
   const double relax = it.converged ? 1.0 : it.omega;  // a converged step keeps the solve's own u
-  for (std::size_t n = 0; n < nn; ++n) it.ux[n] += relax * it.rx_old[n], it.uy[n] += relax * it.ry_old[n];
+  for (std::size_t n = 0; n < nn; ++n)
+    it.ux[n] += relax * it.rx_old[n], it.uy[n] += relax * it.ry_old[n];
   it.last_relax = relax;
   if (!it.converged && k + 1 == def.picard_max_iterations)
     throw NumericalError(fmt::format(

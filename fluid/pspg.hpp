@@ -14,11 +14,11 @@ namespace gannet::fluid {
 
 /// Physical and numerical constants that one element needs.
 struct ElementParams {
-  double density = 1000.0;     ///< rho, kg/m^3
-  double viscosity = 1.0e-3;   ///< mu, Pa s
-  double gx = 0.0, gy = 0.0;   ///< gravity, m/s^2
+  double density = 1000.0;        ///< rho, kg/m^3
+  double viscosity = 1.0e-3;      ///< mu, Pa s
+  double gx = 0.0, gy = 0.0;      ///< gravity, m/s^2
   double scaling_velocity = 1.0;  ///< U of tau, m/s
-  double dt = 1.0e-5;          ///< time step, s
+  double dt = 1.0e-5;             ///< time step, s
 };
 
 /// One element's matrix (row-major, 9 x 9) and right-hand side (9).

@@ -21,7 +21,8 @@ int pin_pressures(const Mesh& mesh, std::vector<NodeDofs>& dofs, int& ndof) {
     while (parent[a] != a) a = parent[a] = parent[parent[a]];
     return a;
   };
-  for (const auto& t : mesh.triangles) parent[find(t[1])] = find(t[0]), parent[find(t[2])] = find(t[0]);
+  for (const auto& t : mesh.triangles)
+    parent[find(t[1])] = find(t[0]), parent[find(t[2])] = find(t[0]);
   std::vector<char> anchored(nn, 0);
   for (std::size_t n = 0; n < nn; ++n)
     if (mesh.in_element[n] && dofs[n].p < 0) anchored[find(static_cast<int>(n))] = 1;
@@ -144,12 +145,14 @@ DofMap number_dofs(const Mesh& mesh, std::size_t particles, const WallNodes& wal
 
 ElementSystem element_system(const std::array<int, 3>& t, const NodalFields& f,
                              const ElementParams& q, int iteration) {
-  const std::array<double, 3> ex{f.x[t[0]], f.x[t[1]], f.x[t[2]]}, ey{f.y[t[0]], f.y[t[1]], f.y[t[2]]};
+  const std::array<double, 3> ex{f.x[t[0]], f.x[t[1]], f.x[t[2]]},
+      ey{f.y[t[0]], f.y[t[1]], f.y[t[2]]};
   if (signed_area(ex[0], ey[0], ex[1], ey[1], ex[2], ey[2]) <= 0.0)
-    throw NumericalError(fmt::format("an element inverted near ({:.6g}, {:.6g}) m at Picard iteration {}",
-                                     (ex[0] + ex[1] + ex[2]) / 3, (ey[0] + ey[1] + ey[2]) / 3,
-                                     iteration + 1));
-  return pspg_element(ex, ey, {f.un[t[0]], f.un[t[1]], f.un[t[2]]}, {f.vn[t[0]], f.vn[t[1]], f.vn[t[2]]}, q);
+    throw NumericalError(
+        fmt::format("an element inverted near ({:.6g}, {:.6g}) m at Picard iteration {}",
+                    (ex[0] + ex[1] + ex[2]) / 3, (ey[0] + ey[1] + ey[2]) / 3, iteration + 1));
+  return pspg_element(ex, ey, {f.un[t[0]], f.un[t[1]], f.un[t[2]]},
+                      {f.vn[t[0]], f.vn[t[1]], f.vn[t[2]]}, q);
 }
 
 PspgSystem::PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur)
@@ -189,7 +192,8 @@ PspgSystem::PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur)
       node_dofs(neighbours[q], [&](int) { ++rows; });
     }
     node_dofs(static_cast<int>(n), [&](int column) {
-      for (int q = start[n]; q < last; ++q) node_dofs(neighbours[q], [&](int row) { inner.push_back(row); });
+      for (int q = start[n]; q < last; ++q)
+        node_dofs(neighbours[q], [&](int row) { inner.push_back(row); });
       outer[column + 1] = static_cast<int>(inner.size());
     });
   }
@@ -244,8 +248,10 @@ void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalField
     const auto g = dofs.element_dofs(t);
     std::array<double, 9> imposed{};
     for (int a = 0; a < 3; ++a)
-      imposed[3 * a] = dofs.nodes[t[a]].u_imposed[0], imposed[3 * a + 1] = dofs.nodes[t[a]].u_imposed[1];
-    // The element's pressure block is (tau/rho) L_e; the Schur approximation takes max(dt, tau)/rho.
+      imposed[3 * a] = dofs.nodes[t[a]].u_imposed[0],
+                  imposed[3 * a + 1] = dofs.nodes[t[a]].u_imposed[1];
+    // The element's pressure block is (tau/rho) L_e; the Schur approximation takes max(dt,
+    // tau)/rho.
     const double schur_factor = std::max(q.dt, es.tau) / es.tau;
     for (int r = 0; r < 9; ++r) {
       if (g[r] < 0) continue;
@@ -254,8 +260,7 @@ void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalField
         if (g[c] >= 0) {
           const int k = slot_[81 * e + 9 * r + c];
           a_.valuePtr()[k] += es.a[9 * r + c];
-          if (schur && s_slot_[k] >= 0)
-            s_.valuePtr()[s_slot_[k]] += schur_factor * es.a[9 * r + c];
+          if (schur && s_slot_[k] >= 0) s_.valuePtr()[s_slot_[k]] += schur_factor * es.a[9 * r + c];
         } else {
           b -= es.a[9 * r + c] * imposed[c];
         }

@@ -1,7 +1,7 @@
 #pragma once
-// The monolithic PSPG system of one step (docs/design.md, "One time step"): the numbering of its unknowns, its
-// sparsity pattern with where each element entry goes, and its assembly. Nodes are indexed as in
-// Mesh: particles first, then wall nodes.
+// The monolithic PSPG system of one step (docs/design.md, "One time step"): the numbering of its
+// unknowns, its sparsity pattern with where each element entry goes, and its assembly. Nodes are
+// indexed as in Mesh: particles first, then wall nodes.
 
 #include <Eigen/Core>
 #include <array>
@@ -65,7 +65,8 @@ ElementSystem element_system(const std::array<int, 3>& t, const NodalFields& f,
 /// The monolithic matrix and right side on a fixed pattern, built once per remesh, and the
 /// pressure Schur approximation of the block preconditioner on the pressure unknowns (in
 /// increasing order): the sum over elements of max(dt, tau_e)/rho L_e, with L_e the element's
-/// pressure Laplacian (with every boundary node fixed in u or p, the continuity block is (1 - tau/dt) D).
+/// pressure Laplacian (with every boundary node fixed in u or p, the continuity block is (1 -
+/// tau/dt) D).
 class PspgSystem {
  public:
   /// The pattern of the system on `mesh` numbered by `dofs`; with `with_schur` the Schur
@@ -87,7 +88,7 @@ class PspgSystem {
  private:
   SparseMatrix a_;
   Eigen::VectorXd b_;
-  std::vector<int> slot_;    ///< per element, 81 entries: the index in a_'s values, or -1
+  std::vector<int> slot_;  ///< per element, 81 entries: the index in a_'s values, or -1
   SparseMatrix s_;
   std::vector<int> s_slot_;  ///< per value of a_: the index in s_'s values, or -1
 };

@@ -16,7 +16,9 @@ std::vector<double> owned_volumes(const Mesh& mesh, const std::vector<double>& p
                                   const std::vector<double>& py, const std::vector<double>& wx,
                                   const std::vector<double>& wy) {
   const std::size_t np = px.size();
-  auto X = [&](int n) { return mesh.is_wall(n) ? Vec2{wx[n - np], wy[n - np]} : Vec2{px[n], py[n]}; };
+  auto X = [&](int n) {
+    return mesh.is_wall(n) ? Vec2{wx[n - np], wy[n - np]} : Vec2{px[n], py[n]};
+  };
   std::vector<double> v(np, 0.0);
   for (const auto& t : mesh.triangles) {
     const double share = particle_share(mesh, t, X(t[0]), X(t[1]), X(t[2]));
@@ -34,7 +36,8 @@ void set_missing_volumes(Particles& P, const Mesh& mesh, const WallNodes& w, dou
   if (std::none_of(P.volume.begin(), P.volume.end(), [](double v) { return v < 0.0; })) return;
   const std::vector<double> owned = owned_volumes(mesh, P.x, P.y, w.x, w.y);
   for (std::size_t i = 0; i < P.size(); ++i)
-    if (P.volume[i] < 0.0) P.volume[i] = i < mesh.in_element.size() && mesh.in_element[i] ? owned[i] : h * h;
+    if (P.volume[i] < 0.0)
+      P.volume[i] = i < mesh.in_element.size() && mesh.in_element[i] ? owned[i] : h * h;
 }
 
 // PFEM carries mass on the mesh, and a lone particle has none; nor can a few particles hold
@@ -89,7 +92,8 @@ void settle_spray_volumes(Particles& P, const Mesh& mesh, const std::vector<doub
     }
   }
   for (int f = 0; f < nf; ++f)
-    if (count[f] >= body_size && reference[f] > 0.0) scale[f] = std::max(0.0, 1.0 + gain[f] / reference[f]);
+    if (count[f] >= body_size && reference[f] > 0.0)
+      scale[f] = std::max(0.0, 1.0 + gain[f] / reference[f]);
   for (std::size_t i = 0; i < np; ++i)
     if (mesh.fragment[i] >= 0) P.volume[i] *= scale[mesh.fragment[i]];
 }
@@ -131,8 +135,9 @@ void share_volume_at_splits(Particles& P, const Mesh& mesh, const std::vector<do
   std::unordered_map<int, std::vector<int>> parts;  // parent -> its body parts
   for (int f = 0; f < nf; ++f) {
     if (count[f] < body_size || votes[f].empty() || area[f] <= 0.0 || reference[f] <= 0.0) continue;
-    const auto parent = std::max_element(votes[f].begin(), votes[f].end(),
-                                         [](const auto& a, const auto& b) { return a.second < b.second; });
+    const auto parent =
+        std::max_element(votes[f].begin(), votes[f].end(),
+                         [](const auto& a, const auto& b) { return a.second < b.second; });
     parts[parent->first].push_back(f);
   }
   std::vector<double> scale(nf, 1.0);
@@ -174,12 +179,16 @@ std::vector<double> volume_corrections(Particles& P, const Mesh& mesh, const Wal
   std::vector<double> rate(nf, 0.0);  // relative area change of the fragment in this step
   for (int f = 0; f < nf; ++f) {
     if (area[f] <= 0.0) continue;
-    const double target = std::clamp(-beta * (area[f] - reference[f]) / area[f], -kMaxVolumeCorrection, kMaxVolumeCorrection);
+    const double target = std::clamp(-beta * (area[f] - reference[f]) / area[f],
+                                     -kMaxVolumeCorrection, kMaxVolumeCorrection);
     const double last = applied[f] / area[f];
     rate[f] = last + kCorrectionSmoothing * (target - last);
   }
-  for (std::size_t i = 0; i < np; ++i) P.dilatation[i] = mesh.fragment[i] >= 0 ? rate[mesh.fragment[i]] : 0.0;
-  auto X = [&](int n) { return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]}; };
+  for (std::size_t i = 0; i < np; ++i)
+    P.dilatation[i] = mesh.fragment[i] >= 0 ? rate[mesh.fragment[i]] : 0.0;
+  auto X = [&](int n) {
+    return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]};
+  };
   for (std::size_t e = 0; e < mesh.triangles.size(); ++e) {
     const auto& t = mesh.triangles[e];
     const double share = particle_share(mesh, t, X(t[0]), X(t[1]), X(t[2]));
@@ -192,7 +201,9 @@ std::vector<double> volume_corrections(Particles& P, const Mesh& mesh, const Wal
 double mesh_area(const Mesh& mesh, const std::vector<double>& px, const std::vector<double>& py,
                  const std::vector<double>& wx, const std::vector<double>& wy) {
   const std::size_t np = px.size();
-  auto X = [&](int n) { return mesh.is_wall(n) ? Vec2{wx[n - np], wy[n - np]} : Vec2{px[n], py[n]}; };
+  auto X = [&](int n) {
+    return mesh.is_wall(n) ? Vec2{wx[n - np], wy[n - np]} : Vec2{px[n], py[n]};
+  };
   double total = 0.0;
   for (const auto& t : mesh.triangles) {
     const Vec2 a = X(t[0]), b = X(t[1]), c = X(t[2]);
@@ -201,10 +212,13 @@ double mesh_area(const Mesh& mesh, const std::vector<double>& px, const std::vec
   return total;
 }
 
-std::vector<double> nodal_areas(const Particles& P, const Mesh& mesh, const WallNodes& w, double h) {
+std::vector<double> nodal_areas(const Particles& P, const Mesh& mesh, const WallNodes& w,
+                                double h) {
   const std::size_t np = P.size();
   std::vector<double> a(np, 0.0);
-  auto X = [&](int n) { return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]}; };
+  auto X = [&](int n) {
+    return mesh.is_wall(n) ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]};
+  };
   for (const auto& t : mesh.triangles) {
     const Vec2 p0 = X(t[0]), p1 = X(t[1]), p2 = X(t[2]);
     const double third = signed_area(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y) / 3.0;

@@ -4,7 +4,8 @@
 
 namespace gannet::fluid {
 
-WallAdjacency::WallAdjacency(std::size_t wall_count, const std::vector<std::array<int, 2>>& segments)
+WallAdjacency::WallAdjacency(std::size_t wall_count,
+                             const std::vector<std::array<int, 2>>& segments)
     : start(wall_count + 1, 0), segment(2 * segments.size()) {
   for (const auto& s : segments) ++start[s[0] + 1], ++start[s[1] + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());

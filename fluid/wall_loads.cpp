@@ -10,7 +10,8 @@ void compute_loads(const Mesh& mesh, const NodalFields& f, const ElementParams& 
                    const std::vector<double>& ux, const std::vector<double>& uy,
                    const std::vector<double>& pr, int iteration, WallLoads& loads) {
   const std::size_t np = mesh.particle_count, nw = loads.fx.size();
-  loads.fx.assign(nw, 0.0), loads.fy.assign(nw, 0.0), loads.p.assign(nw, 0.0), loads.wet.assign(nw, 0);
+  loads.fx.assign(nw, 0.0), loads.fy.assign(nw, 0.0), loads.p.assign(nw, 0.0),
+      loads.wet.assign(nw, 0);
   for (const auto& t : mesh.triangles) {
     if (!mesh.is_wall(t[0]) && !mesh.is_wall(t[1]) && !mesh.is_wall(t[2])) continue;
     const ElementSystem es = element_system(t, f, q, iteration);

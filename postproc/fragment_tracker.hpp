@@ -12,8 +12,8 @@ class FragmentTracker {
  public:
   /// Given each particle's persistent id and its fragment in [0, count) (-1: none), returns the
   /// stable id of each of the `count` fragments. Call once per output time, in time order.
-  std::vector<int> update(const std::vector<std::uint64_t>& particle_ids, const std::vector<int>& fragment,
-                          int count);
+  std::vector<int> update(const std::vector<std::uint64_t>& particle_ids,
+                          const std::vector<int>& fragment, int count);
 
  private:
   std::unordered_map<std::uint64_t, int> last_;  ///< particle id -> stable fragment id, last call

@@ -33,9 +33,9 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <algorithm>
-#include <cstring>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -170,7 +170,8 @@ vtkSmartPointer<vtkUnstructuredGrid> read_fluid(const fs::path& file, RenderFiel
   vtkDataArray* a = grid->GetPointData()->GetArray(field_array(field));
   if (a == nullptr)
     throw InputError({file.string(), 0}, "",
-                     fmt::format("the fluid file has no point array '{}'", field_array(field)), fix);
+                     fmt::format("the fluid file has no point array '{}'", field_array(field)),
+                     fix);
   vtkNew<vtkDoubleArray> s;
   s->SetName(kScalarName);
   s->SetNumberOfTuples(a->GetNumberOfTuples());
@@ -178,7 +179,8 @@ vtkSmartPointer<vtkUnstructuredGrid> read_fluid(const fs::path& file, RenderFiel
     double v = a->GetComponent(i, 0);
     if (field == RenderField::kVelocity) {
       double m2 = 0.0;
-      for (int c = 0; c < a->GetNumberOfComponents(); ++c) m2 += a->GetComponent(i, c) * a->GetComponent(i, c);
+      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+        m2 += a->GetComponent(i, c) * a->GetComponent(i, c);
       v = std::sqrt(m2);
     }
     s->SetValue(i, v);
@@ -256,12 +258,14 @@ RenderResult render_run(const RenderOptions& opt) {
   const fs::path& run = opt.run_dir;
   std::error_code ec;
   if (!fs::is_directory(run, ec))
-    throw InputError({run.string(), 0}, "", fmt::format("the run folder '{}' does not exist", run.string()),
-                     "Give the --out folder of a run: gannet run --out DIR, then gannet render DIR");
+    throw InputError(
+        {run.string(), 0}, "", fmt::format("the run folder '{}' does not exist", run.string()),
+        "Give the --out folder of a run: gannet run --out DIR, then gannet render DIR");
   const fs::path pvd = run / "fluid.pvd";
   if (!fs::is_regular_file(pvd, ec))
-    throw InputError({pvd.string(), 0}, "", fmt::format("'{}' has no fluid.pvd", run.string()),
-                     "Render the --out folder of a run that wrote VTK output (output.vtk_interval > 0)");
+    throw InputError(
+        {pvd.string(), 0}, "", fmt::format("'{}' has no fluid.pvd", run.string()),
+        "Render the --out folder of a run that wrote VTK output (output.vtk_interval > 0)");
   const std::vector<PvdEntry> fluid = read_pvd(pvd);
   if (fluid.empty())
     throw InputError({pvd.string(), 0}, "", "fluid.pvd lists no DataSet",
@@ -276,8 +280,8 @@ RenderResult render_run(const RenderOptions& opt) {
     for (auto& e : read_pvd(run / "targets.pvd"))
       if (fs::is_regular_file(e.file, ec)) targets.push_back(e);
   }
-  const std::string case_name =
-      read_case_name(run / "case.resolved.toml", fs::absolute(run).lexically_normal().filename().string());
+  const std::string case_name = read_case_name(
+      run / "case.resolved.toml", fs::absolute(run).lexically_normal().filename().string());
   const std::size_t every = std::max<std::size_t>(opt.every, 1);
 
   // Pass 1: the bounds over all frames (fluid and targets) and the colour range.
@@ -304,7 +308,8 @@ RenderResult render_run(const RenderOptions& opt) {
                      "Render a run whose fluid has nodes");
   if (!(lo <= hi)) lo = hi = 0.0;
   if (hi - lo <= 1e-12 * std::max(1.0, std::abs(hi))) {  // a flat field: give the bar a span
-    const double pad = opt.field == RenderField::kFragment ? 0.5 : std::max(1.0, std::abs(hi) * 0.05);
+    const double pad =
+        opt.field == RenderField::kFragment ? 0.5 : std::max(1.0, std::abs(hi) * 0.05);
     lo -= pad;
     hi += pad;
   }
@@ -328,7 +333,8 @@ RenderResult render_run(const RenderOptions& opt) {
       out_dir / "view.json",
       fmt::format("{{\n  \"width\": {},\n  \"height\": {},\n  \"scale_px_per_m\": {:.17g},\n"
                   "  \"origin_px\": [{:.17g}, {:.17g}],\n"
-                  "  \"mapping\": \"column = origin_px[0] + scale * x; row from top = origin_px[1] - scale * y\",\n"
+                  "  \"mapping\": \"column = origin_px[0] + scale * x; row from top = origin_px[1] "
+                  "- scale * y\",\n"
                   "  \"field\": \"{}\",\n  \"range\": [{:.17g}, {:.17g}]\n}}\n",
                   W, H, scale, origin_col, origin_row, field_array(opt.field), lo, hi));
 
@@ -338,9 +344,10 @@ RenderResult render_run(const RenderOptions& opt) {
   lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high)
   lut->SetSaturationRange(1.0, 1.0);
   lut->SetValueRange(0.9, 0.9);
-  lut->SetNumberOfTableValues(opt.field == RenderField::kFragment
-                                  ? std::clamp<int>(static_cast<int>(std::lround(hi - lo)) + 1, 2, 256)
-                                  : 256);
+  lut->SetNumberOfTableValues(
+      opt.field == RenderField::kFragment
+          ? std::clamp<int>(static_cast<int>(std::lround(hi - lo)) + 1, 2, 256)
+          : 256);
   lut->SetTableRange(lo, hi);
   lut->Build();
 
@@ -497,23 +504,40 @@ RenderResult render_run(const RenderOptions& opt) {
     const fs::path mp4 = out_dir / "animation.mp4";
     try {
       write_atomically_with(mp4, [&](const fs::path& tmp) {
-        const int rc = run_program({ffmpeg, "-y", "-loglevel", "error", "-nostdin", "-framerate", "25",
-                                    "-i", (out_dir / "frame_%05d.png").string(), "-frames:v",
-                                    std::to_string(result.frames), "-c:v", "libx264", "-pix_fmt",
-                                    "yuv420p", "-r", "25", "-f", "mp4", tmp.string()});
+        const int rc = run_program({ffmpeg,
+                                    "-y",
+                                    "-loglevel",
+                                    "error",
+                                    "-nostdin",
+                                    "-framerate",
+                                    "25",
+                                    "-i",
+                                    (out_dir / "frame_%05d.png").string(),
+                                    "-frames:v",
+                                    std::to_string(result.frames),
+                                    "-c:v",
+                                    "libx264",
+                                    "-pix_fmt",
+                                    "yuv420p",
+                                    "-r",
+                                    "25",
+                                    "-f",
+                                    "mp4",
+                                    tmp.string()});
         if (rc != 0) throw std::runtime_error(fmt::format("ffmpeg exited with status {}", rc));
       });
       result.animation = mp4;
     } catch (const std::exception& e) {
-      std::cerr << fmt::format("gannet: warning: no animation.mp4: {}; the frames are in {}\n", e.what(),
-                               out_dir.string());
+      std::cerr << fmt::format("gannet: warning: no animation.mp4: {}; the frames are in {}\n",
+                               e.what(), out_dir.string());
     }
   } else if (const std::string convert = find_on_path("convert"); !convert.empty()) {
     const fs::path gif = out_dir / "animation.gif";
     try {
       write_atomically_with(gif, [&](const fs::path& tmp) {
         std::vector<std::string> args{convert, "-delay", "4", "-loop", "0"};
-        for (std::size_t k = 0; k < result.frames; ++k) args.push_back(frame_path(out_dir, k).string());
+        for (std::size_t k = 0; k < result.frames; ++k)
+          args.push_back(frame_path(out_dir, k).string());
         args.push_back("gif:" + tmp.string());
         const int rc = run_program(args);
         if (rc != 0 || !fs::is_regular_file(tmp))
@@ -528,8 +552,9 @@ RenderResult render_run(const RenderOptions& opt) {
           e.what());
     }
   } else {
-    std::cerr << "gannet: no animation written: neither ffmpeg nor ImageMagick's convert is on PATH. "
-                 "Install it with: apt-get install ffmpeg\n";
+    std::cerr
+        << "gannet: no animation written: neither ffmpeg nor ImageMagick's convert is on PATH. "
+           "Install it with: apt-get install ffmpeg\n";
   }
   return result;
 }

@@ -16,11 +16,11 @@ enum class RenderField { kPressure, kVelocity, kFragment };
 RenderField parse_render_field(const std::string& name);
 
 struct RenderOptions {
-  std::filesystem::path run_dir;                ///< the --out folder of a run
+  std::filesystem::path run_dir;               ///< the --out folder of a run
   RenderField field = RenderField::kPressure;  ///< the colouring
-  std::size_t every = 1;                        ///< render every N-th frame of fluid.pvd (>= 1)
-  int width = 1280, height = 720;               ///< image size, px
-  bool animate = true;                          ///< write render/animation.mp4 (or .gif)
+  std::size_t every = 1;                       ///< render every N-th frame of fluid.pvd (>= 1)
+  int width = 1280, height = 720;              ///< image size, px
+  bool animate = true;                         ///< write render/animation.mp4 (or .gif)
 };
 
 struct RenderResult {

@@ -13,10 +13,12 @@ namespace gannet::structure {
 inline constexpr double kBox2DUnitsPerMetre = 100.0;
 
 inline b2Vec2 to_box2d(Vec2 p) {
-  return {static_cast<float>(p.x * kBox2DUnitsPerMetre), static_cast<float>(p.y * kBox2DUnitsPerMetre)};
+  return {static_cast<float>(p.x * kBox2DUnitsPerMetre),
+          static_cast<float>(p.y * kBox2DUnitsPerMetre)};
 }
 inline Vec2 from_box2d(b2Vec2 p) {
-  return {static_cast<double>(p.x) / kBox2DUnitsPerMetre, static_cast<double>(p.y) / kBox2DUnitsPerMetre};
+  return {static_cast<double>(p.x) / kBox2DUnitsPerMetre,
+          static_cast<double>(p.y) / kBox2DUnitsPerMetre};
 }
 
 // Dynamics. The Box2D world keeps the second and the kilogram, and a Box2D body is a slice of
@@ -51,10 +53,16 @@ inline float torque_to_box2d(double n_m_per_m) {
   return static_cast<float>(n_m_per_m * s);
 }
 /// A velocity, m/s, in Box2D units per second.
-inline b2Vec2 velocity_to_box2d(Vec2 m_per_s) { return to_box2d(m_per_s); }
+inline b2Vec2 velocity_to_box2d(Vec2 m_per_s) {
+  return to_box2d(m_per_s);
+}
 /// A Box2D velocity, units/s, in m/s.
-inline Vec2 velocity_from_box2d(b2Vec2 v) { return from_box2d(v); }
+inline Vec2 velocity_from_box2d(b2Vec2 v) {
+  return from_box2d(v);
+}
 /// An acceleration, m/s^2, in Box2D units per second squared.
-inline b2Vec2 acceleration_to_box2d(Vec2 m_per_s2) { return to_box2d(m_per_s2); }
+inline b2Vec2 acceleration_to_box2d(Vec2 m_per_s2) {
+  return to_box2d(m_per_s2);
+}
 
 }  // namespace gannet::structure

@@ -73,8 +73,9 @@ BSpline::BSpline(std::vector<Vec2> control_points, int degree)
     throw std::invalid_argument("BSpline: the degree must be >= 1, not " + std::to_string(degree_));
   const int m = static_cast<int>(points_.size());
   if (m < degree_ + 1)
-    throw std::invalid_argument("BSpline: a degree-" + std::to_string(degree_) + " spline needs at least " +
-                                std::to_string(degree_ + 1) + " control points, not " + std::to_string(m));
+    throw std::invalid_argument("BSpline: a degree-" + std::to_string(degree_) +
+                                " spline needs at least " + std::to_string(degree_ + 1) +
+                                " control points, not " + std::to_string(m));
   for (const Vec2& p : points_)
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
       throw std::invalid_argument("BSpline: control points must be finite");
@@ -98,7 +99,9 @@ BSpline::BSpline(std::vector<Vec2> control_points, int degree)
   }
 }
 
-Vec2 BSpline::point(double u) const { return derivative(u, 0); }
+Vec2 BSpline::point(double u) const {
+  return derivative(u, 0);
+}
 
 Vec2 BSpline::derivative(double u, int order) const {
   if (order < 0) throw std::invalid_argument("BSpline::derivative: the order must be >= 0");
@@ -118,7 +121,9 @@ double BSpline::curvature(double u) const {
   return cross(d1, d2) / (speed * speed * speed);
 }
 
-double BSpline::length() const { return length(0.0, 1.0); }
+double BSpline::length() const {
+  return length(0.0, 1.0);
+}
 
 double BSpline::length(double u0, double u1) const {
   u0 = std::clamp(u0, 0.0, 1.0), u1 = std::clamp(u1, 0.0, 1.0);
@@ -128,7 +133,8 @@ double BSpline::length(double u0, double u1) const {
     const double c = 0.5 * (a + b), h = 0.5 * (b - a);
     double sum = 0.0;
     for (int i = 0; i < kGauss; ++i)
-      sum += g.w[static_cast<std::size_t>(i)] * norm(derivative(c + h * g.x[static_cast<std::size_t>(i)]));
+      sum += g.w[static_cast<std::size_t>(i)] *
+             norm(derivative(c + h * g.x[static_cast<std::size_t>(i)]));
     return h * sum;
   };
   // The control polygon bounds the arc length; it scales the absolute tolerance.
@@ -180,15 +186,17 @@ std::vector<double> BSpline::parameters_at_arc_length(double spacing) const {
 
 std::vector<double> BSpline::parameters_at_arc_length(double spacing, double u0, double u1) const {
   if (!(spacing > 0.0))
-    throw std::invalid_argument("BSpline::parameters_at_arc_length: the spacing must be > 0 m, not " +
-                                std::to_string(spacing));
+    throw std::invalid_argument(
+        "BSpline::parameters_at_arc_length: the spacing must be > 0 m, not " +
+        std::to_string(spacing));
   if (!(u0 >= 0.0 && u1 <= 1.0 && u0 < u1))
     throw std::invalid_argument("BSpline::parameters_at_arc_length: needs 0 <= u0 < u1 <= 1");
   const double total = length(u0, u1);
   const long n = std::max(1L, std::lround(total / spacing));
   std::vector<double> us{u0};
   // Each point at its cumulative arc length from u0, so that errors do not accumulate.
-  for (long i = 1; i < n; ++i) us.push_back(parameter_at(u0, total * static_cast<double>(i) / static_cast<double>(n)));
+  for (long i = 1; i < n; ++i)
+    us.push_back(parameter_at(u0, total * static_cast<double>(i) / static_cast<double>(n)));
   us.push_back(u1);
   return us;
 }

@@ -10,7 +10,8 @@ namespace gannet::structure {
 
 class BSpline {
  public:
-  /// @pre degree >= 1 and control_points.size() >= degree + 1 (else std::invalid_argument); points in m.
+  /// @pre degree >= 1 and control_points.size() >= degree + 1 (else std::invalid_argument); points
+  /// in m.
   BSpline(std::vector<Vec2> control_points, int degree);
 
   /// The degree p (>= 1).
@@ -22,7 +23,8 @@ class BSpline {
 
   /// The curve point at parameter u in [0, 1] (clamped to it), m.
   Vec2 point(double u) const;
-  /// The order-th derivative d^k C/du^k at u in [0, 1], m; @pre order >= 0 (0 gives point()); zero above p.
+  /// The order-th derivative d^k C/du^k at u in [0, 1], m; @pre order >= 0 (0 gives point()); zero
+  /// above p.
   Vec2 derivative(double u, int order = 1) const;
   /// Signed curvature at u, 1/m: positive where the curve turns left (counter-clockwise).
   double curvature(double u) const;
@@ -30,9 +32,11 @@ class BSpline {
   double length() const;
   /// Arc length from parameter u0 to u1 (u0 <= u1, both in [0, 1]), m.
   double length(double u0, double u1) const;
-  /// Parameters of n+1 points (ends included) evenly spaced in arc length, n = max(1, round(length/spacing)); spacing m > 0.
+  /// Parameters of n+1 points (ends included) evenly spaced in arc length, n = max(1,
+  /// round(length/spacing)); spacing m > 0.
   std::vector<double> parameters_at_arc_length(double spacing) const;
-  /// As above on the sub-arc [u0, u1] (0 <= u0 < u1 <= 1): the first is u0, the last u1; spacing m > 0.
+  /// As above on the sub-arc [u0, u1] (0 <= u0 < u1 <= 1): the first is u0, the last u1; spacing m
+  /// > 0.
   std::vector<double> parameters_at_arc_length(double spacing, double u0, double u1) const;
   /// The parameter u in [u0, 1] at arc length s (m, >= 0) from u0, by safeguarded Newton.
   double parameter_at(double u0, double s) const;

@@ -48,49 +48,70 @@ std::optional<DefProblem> check(const ElasticBeamDef& d) {
   auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   auto nonnegative = [](double v) { return v >= 0.0 && std::isfinite(v); };
   if (d.name.empty()) return bad("name", "must be non-empty", "Give the beam a name");
-  if (!finite(d.start)) return bad("start", fmt::format("must be finite, not [{}, {}] m", d.start.x, d.start.y), "Give start in m");
-  if (!finite(d.end)) return bad("end", fmt::format("must be finite, not [{}, {}] m", d.end.x, d.end.y), "Give end in m");
+  if (!finite(d.start))
+    return bad("start", fmt::format("must be finite, not [{}, {}] m", d.start.x, d.start.y),
+               "Give start in m");
+  if (!finite(d.end))
+    return bad("end", fmt::format("must be finite, not [{}, {}] m", d.end.x, d.end.y),
+               "Give end in m");
   const double len = norm(d.end - d.start);
-  if (!(len > 0.0)) return bad("end", "is the same point as start", "Give the beam two distinct ends");
+  if (!(len > 0.0))
+    return bad("end", "is the same point as start", "Give the beam two distinct ends");
   if (!positive(d.thickness))
     return bad("thickness", fmt::format("must be a finite number > 0 m, not {}", d.thickness),
                "Give the beam's thickness, normal to start -> end, e.g. thickness = 0.00635");
   if (!(d.thickness < len))
-    return bad("thickness", fmt::format("must be below the beam's length {} m (start to end), not {}", len, d.thickness),
+    return bad("thickness",
+               fmt::format("must be below the beam's length {} m (start to end), not {}", len,
+                           d.thickness),
                "Give the beam's thickness, normal to start -> end, e.g. thickness = 0.00635");
   if (!positive(d.density))
-    return bad("density", fmt::format("must be a finite number > 0 kg/m^3, not {}", d.density), "Set e.g. density = 2700.0");
+    return bad("density", fmt::format("must be a finite number > 0 kg/m^3, not {}", d.density),
+               "Set e.g. density = 2700.0");
   if (!positive(d.youngs_modulus))
-    return bad("youngs_modulus", fmt::format("must be a finite number > 0 Pa, not {}", d.youngs_modulus),
+    return bad("youngs_modulus",
+               fmt::format("must be a finite number > 0 Pa, not {}", d.youngs_modulus),
                "Set e.g. youngs_modulus = 69.0e9");
   if (!(d.poisson_ratio > -1.0 && d.poisson_ratio < 0.5))
-    return bad("poisson_ratio", fmt::format("must be in (-1, 0.5), not {}", d.poisson_ratio), "Set e.g. poisson_ratio = 0.3");
-  if (d.elements < 1) return bad("elements", fmt::format("must be >= 1, not {}", d.elements), "Set e.g. elements = 20");
-  if (d.elements < 2 && d.start_condition == BeamEnd::clamped && d.end_condition == BeamEnd::clamped)
-    return bad("elements", "must be >= 2 for a beam clamped at both ends (one element has no free dof)",
+    return bad("poisson_ratio", fmt::format("must be in (-1, 0.5), not {}", d.poisson_ratio),
+               "Set e.g. poisson_ratio = 0.3");
+  if (d.elements < 1)
+    return bad("elements", fmt::format("must be >= 1, not {}", d.elements),
+               "Set e.g. elements = 20");
+  if (d.elements < 2 && d.start_condition == BeamEnd::clamped &&
+      d.end_condition == BeamEnd::clamped)
+    return bad("elements",
+               "must be >= 2 for a beam clamped at both ends (one element has no free dof)",
                "Set e.g. elements = 20");
   if (!nonnegative(d.rayleigh_alpha))
-    return bad("rayleigh_alpha", fmt::format("must be a finite number >= 0 1/s, not {}", d.rayleigh_alpha),
+    return bad("rayleigh_alpha",
+               fmt::format("must be a finite number >= 0 1/s, not {}", d.rayleigh_alpha),
                "Set e.g. rayleigh_alpha = 0.0");
   if (!nonnegative(d.rayleigh_beta))
-    return bad("rayleigh_beta", fmt::format("must be a finite number >= 0 s, not {}", d.rayleigh_beta),
+    return bad("rayleigh_beta",
+               fmt::format("must be a finite number >= 0 s, not {}", d.rayleigh_beta),
                "Set e.g. rayleigh_beta = 1.0e-5");
   if (!positive(d.node_spacing))
     return bad("node_spacing", fmt::format("must be a finite number > 0 m, not {}", d.node_spacing),
                "Set node_spacing in m, e.g. node_spacing = 1.0e-3");
   if (!(d.node_spacing <= len))
-    return bad("node_spacing", fmt::format("{} m must not exceed the beam's length {} m", d.node_spacing, len),
+    return bad("node_spacing",
+               fmt::format("{} m must not exceed the beam's length {} m", d.node_spacing, len),
                "Reduce node_spacing (it defaults to the fluid spacing h)");
   if (!finite(d.gravity))
-    return bad("gravity", fmt::format("must be finite, not [{}, {}] m/s^2", d.gravity.x, d.gravity.y),
+    return bad("gravity",
+               fmt::format("must be finite, not [{}, {}] m/s^2", d.gravity.x, d.gravity.y),
                "Give gravity as [gx, gy] in m/s^2");
   if (auto problem = check_monitors(d.monitors)) return problem;
   if (!(d.relative_tolerance > 0.0 && d.relative_tolerance < 1.0))
-    return bad("relative_tolerance", fmt::format("must be in (0, 1), not {}", d.relative_tolerance), "Use e.g. 1e-6");
+    return bad("relative_tolerance", fmt::format("must be in (0, 1), not {}", d.relative_tolerance),
+               "Use e.g. 1e-6");
   if (!positive(d.absolute_tolerance))
-    return bad("absolute_tolerance", fmt::format("must be a finite number > 0 m, not {}", d.absolute_tolerance),
+    return bad("absolute_tolerance",
+               fmt::format("must be a finite number > 0 m, not {}", d.absolute_tolerance),
                "Use e.g. 1e-9");
-  if (d.max_steps < 1) return bad("max_steps", fmt::format("must be >= 1, not {}", d.max_steps), "Use e.g. 100000");
+  if (d.max_steps < 1)
+    return bad("max_steps", fmt::format("must be >= 1, not {}", d.max_steps), "Use e.g. 100000");
   if (d.max_order < 1 || d.max_order > 5)
     return bad("max_order", fmt::format("must be in [1, 5], not {}", d.max_order), "Use e.g. 2");
   return std::nullopt;

@@ -54,10 +54,11 @@ struct ElasticBeamDef {
   BeamEnd end_condition = BeamEnd::free;       ///< how `end` is held
   double rayleigh_alpha = 0.0;                 ///< mass-proportional damping, 1/s, >= 0
   double rayleigh_beta = 0.0;                  ///< stiffness-proportional damping, s, >= 0
-  double node_spacing = 0.0;          ///< the wall nodes' spacing along the outline, m, > 0
-  Vec2 gravity{0.0, 0.0};             ///< body force per unit mass, m/s^2
-  std::vector<MonitorDef> monitors;   ///< reported displacements: each reads the axis point nearest its `at`
-  double relative_tolerance = 1e-6;   ///< IDA's rtol, in (0, 1)
+  double node_spacing = 0.0;  ///< the wall nodes' spacing along the outline, m, > 0
+  Vec2 gravity{0.0, 0.0};     ///< body force per unit mass, m/s^2
+  std::vector<MonitorDef>
+      monitors;  ///< reported displacements: each reads the axis point nearest its `at`
+  double relative_tolerance = 1e-6;  ///< IDA's rtol, in (0, 1)
   /// IDA's atol on displacements, m, > 0; rotations get it / length (rad), the velocities
   /// both times omega_ref = sqrt(EI / (rho A L^4)) (m/s, rad/s).
   double absolute_tolerance = 1e-9;

@@ -1,6 +1,6 @@
 #pragma once
-// A movable rigid target on a Box2D dynamic body (docs/design.md, the targets): a flap hinged to the
-// ground with a torsional spring, a plate on linear springs, or a free body, driven by the
+// A movable rigid target on a Box2D dynamic body (docs/design.md, the targets): a flap hinged to
+// the ground with a torsional spring, a plate on linear springs, or a free body, driven by the
 // fluid's wall loads. The Box2D world is in centimetres and float; the outline, the wall nodes
 // and every reported number are computed in double, in metres, from the body's position and angle.
 

@@ -39,8 +39,10 @@ double find_apex(const BSpline& nose) {
         const double mid = 0.5 * (lo + hi);
         if (mid <= lo || mid >= hi) break;
         const double fm = nose.derivative(mid).y;
-        if (fm == 0.0) lo = hi = mid;
-        else (fm > 0.0 ? lo : hi) = mid;
+        if (fm == 0.0)
+          lo = hi = mid;
+        else
+          (fm > 0.0 ? lo : hi) = mid;
       }
       consider(0.5 * (lo + hi));
     }
@@ -60,42 +62,51 @@ struct RigidLeadingEdge::Geometry {
 
 /// The wall nodes: each half of the nose by arc length (so the apex is a node), then the
 /// straight segments, never repeating a corner; or what is wrong with the definition.
-std::variant<RigidLeadingEdge::Geometry, DefProblem> RigidLeadingEdge::geometry_of(const RigidLeadingEdgeDef& def) {
+std::variant<RigidLeadingEdge::Geometry, DefProblem> RigidLeadingEdge::geometry_of(
+    const RigidLeadingEdgeDef& def) {
   const double spacing = def.node_spacing;
   if (!(spacing > 0.0) || !std::isfinite(spacing))
     return DefProblem{"node_spacing", fmt::format("must be a finite number > 0 m, not {}", spacing),
                       "Set node_spacing in m, e.g. node_spacing = 1.0e-3"};
   if (!(spacing * kBox2DUnitsPerMetre > 2.0 * static_cast<double>(b2_linearSlop)))
-    return DefProblem{"node_spacing",
-                      fmt::format("{} m is too small for the Box2D scale: it must exceed 2 b2_linearSlop = {:.3g} m",
-                                  spacing, 2.0 * static_cast<double>(b2_linearSlop) / kBox2DUnitsPerMetre),
-                      "Increase node_spacing (it defaults to the fluid spacing h)"};
+    return DefProblem{
+        "node_spacing",
+        fmt::format(
+            "{} m is too small for the Box2D scale: it must exceed 2 b2_linearSlop = {:.3g} m",
+            spacing, 2.0 * static_cast<double>(b2_linearSlop) / kBox2DUnitsPerMetre),
+        "Increase node_spacing (it defaults to the fluid spacing h)"};
   if (def.degree < 1)
-    return DefProblem{"degree", fmt::format("must be an integer >= 1, not {}", def.degree), "Set e.g. degree = 2"};
+    return DefProblem{"degree", fmt::format("must be an integer >= 1, not {}", def.degree),
+                      "Set e.g. degree = 2"};
   const std::size_t count = def.nose_control_points.size();
   if (count < static_cast<std::size_t>(def.degree) + 1)
-    return DefProblem{"nose",
-                      fmt::format("has {} control point{}, too few for a B-spline of degree {}: it needs at least "
-                                  "degree + 1 = {}",
-                                  count, count == 1 ? "" : "s", def.degree, def.degree + 1),
-                      fmt::format("Give at least {} control points, e.g. nose = {} with degree = 2, or lower degree",
-                                  def.degree + 1, kNoseExample)};
+    return DefProblem{
+        "nose",
+        fmt::format(
+            "has {} control point{}, too few for a B-spline of degree {}: it needs at least "
+            "degree + 1 = {}",
+            count, count == 1 ? "" : "s", def.degree, def.degree + 1),
+        fmt::format(
+            "Give at least {} control points, e.g. nose = {} with degree = 2, or lower degree",
+            def.degree + 1, kNoseExample)};
   for (const std::vector<Vec2>* points : {&def.nose_control_points, &def.straight_points})
     for (const Vec2 p : *points)
       if (!std::isfinite(p.x) || !std::isfinite(p.y))
-        return DefProblem{points == &def.straight_points ? "straight" : "nose", "must have finite points",
-                          "Give every point as [x, y] in m"};
+        return DefProblem{points == &def.straight_points ? "straight" : "nose",
+                          "must have finite points", "Give every point as [x, y] in m"};
   Geometry g{BSpline(def.nose_control_points, def.degree), {}, 0.5};
   const BSpline& nose = g.nose;
   g.u_apex = find_apex(nose);
   if (g.u_apex < 0.0)
-    return DefProblem{"nose",
-                      "has no apex: its curve has no point where the tangent is horizontal and y is highest",
-                      fmt::format("Give nose control points whose curve has a highest point with a horizontal "
-                                  "tangent inside it, e.g. nose = {}",
-                                  kNoseExample)};
+    return DefProblem{
+        "nose",
+        "has no apex: its curve has no point where the tangent is horizontal and y is highest",
+        fmt::format("Give nose control points whose curve has a highest point with a horizontal "
+                    "tangent inside it, e.g. nose = {}",
+                    kNoseExample)};
   std::vector<Vec2>& nodes = g.nodes;
-  for (double u : nose.parameters_at_arc_length(spacing, 0.0, g.u_apex)) nodes.push_back(nose.point(u));
+  for (double u : nose.parameters_at_arc_length(spacing, 0.0, g.u_apex))
+    nodes.push_back(nose.point(u));
   const std::vector<double> second = nose.parameters_at_arc_length(spacing, g.u_apex, 1.0);
   for (std::size_t i = 1; i < second.size(); ++i) nodes.push_back(nose.point(second[i]));
   std::vector<Vec2> corners{def.nose_control_points.back()};
@@ -111,7 +122,8 @@ std::variant<RigidLeadingEdge::Geometry, DefProblem> RigidLeadingEdge::geometry_
       nodes.push_back(a + (static_cast<double>(k) / static_cast<double>(n)) * (b - a));
   }
   const std::string outline_fix =
-      "Check nose, straight and node_spacing: the outline must be a closed polygon enclosing an area, its "
+      "Check nose, straight and node_spacing: the outline must be a closed polygon enclosing an "
+      "area, its "
       "segments longer than node_spacing allows";
   if (nodes.size() < 3) return DefProblem{"", "has an outline of fewer than 3 nodes", outline_fix};
   // Clockwise, so that the fluid outside is on the left of each a -> b. Node 0 stays first.
@@ -122,9 +134,11 @@ std::variant<RigidLeadingEdge::Geometry, DefProblem> RigidLeadingEdge::geometry_
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const b2Vec2 d = to_box2d(nodes[(i + 1) % nodes.size()]) - to_box2d(nodes[i]);
     if (!(d.Length() > b2_linearSlop))
-      return DefProblem{"", "has two wall nodes closer than Box2D's linear slop: a straight segment is shorter "
-                            "than the spacing allows, or node_spacing is too small for the Box2D scale",
-                        outline_fix};
+      return DefProblem{
+          "",
+          "has two wall nodes closer than Box2D's linear slop: a straight segment is shorter "
+          "than the spacing allows, or node_spacing is too small for the Box2D scale",
+          outline_fix};
   }
   return g;
 }
@@ -143,15 +157,22 @@ struct RigidLeadingEdge::Box2D {
 
 RigidLeadingEdge::Geometry RigidLeadingEdge::checked_geometry(const RigidLeadingEdgeDef& def) {
   auto geometry = geometry_of(def);
-  if (const auto* problem = std::get_if<DefProblem>(&geometry)) throw_invalid("RigidLeadingEdge '" + def.name + "'", *problem);
+  if (const auto* problem = std::get_if<DefProblem>(&geometry))
+    throw_invalid("RigidLeadingEdge '" + def.name + "'", *problem);
   return std::get<Geometry>(std::move(geometry));
 }
 
-RigidLeadingEdge::RigidLeadingEdge(const RigidLeadingEdgeDef& def) : RigidLeadingEdge(def, checked_geometry(def)) {}
+RigidLeadingEdge::RigidLeadingEdge(const RigidLeadingEdgeDef& def)
+    : RigidLeadingEdge(def, checked_geometry(def)) {}
 
 RigidLeadingEdge::RigidLeadingEdge(const RigidLeadingEdgeDef& def, const Geometry& g)
-    : FixedTarget(def.name), def_(def), nose_(g.nose), u_apex_(g.u_apex), apex_(g.nose.point(g.u_apex)),
-      outline_(g.nodes, true), box2d_(std::make_unique<Box2D>()) {
+    : FixedTarget(def.name),
+      def_(def),
+      nose_(g.nose),
+      u_apex_(g.u_apex),
+      apex_(g.nose.point(g.u_apex)),
+      outline_(g.nodes, true),
+      box2d_(std::make_unique<Box2D>()) {
   const std::size_t count = g.nodes.size();
   for (const Vec2 p : g.nodes) wall_.x.push_back(p.x), wall_.y.push_back(p.y);
   wall_.closed = true;

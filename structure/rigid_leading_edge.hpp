@@ -17,10 +17,13 @@ namespace gannet::structure {
 
 struct RigidLeadingEdgeDef {
   std::string name = "leading_edge";
-  std::vector<Vec2> nose_control_points;  ///< the nose's B-spline control points, m; it runs first -> last
-  int degree = 2;                         ///< the nose's B-spline degree (>= 1)
-  std::vector<Vec2> straight_points;      ///< corners after the nose's last point, m; the outline closes to its first
-  double node_spacing = 0.0;              ///< target wall-node spacing along the arc, m (> 2 b2_linearSlop in Box2D units)
+  std::vector<Vec2>
+      nose_control_points;  ///< the nose's B-spline control points, m; it runs first -> last
+  int degree = 2;           ///< the nose's B-spline degree (>= 1)
+  std::vector<Vec2>
+      straight_points;  ///< corners after the nose's last point, m; the outline closes to its first
+  double node_spacing =
+      0.0;  ///< target wall-node spacing along the arc, m (> 2 b2_linearSlop in Box2D units)
 };
 
 /// The first problem of a leading edge's definition (a nose too short for its degree, no apex,
@@ -71,8 +74,8 @@ class RigidLeadingEdge final : public FixedTarget {
   BSpline nose_;
   double u_apex_ = 0.5;
   Vec2 apex_;
-  double moment_ = 0.0;   ///< about the apex, N m/m
-  Outline outline_;       ///< the wall nodes, clockwise, closed
+  double moment_ = 0.0;  ///< about the apex, N m/m
+  Outline outline_;      ///< the wall nodes, clockwise, closed
   std::unique_ptr<Box2D> box2d_;
 };
 

@@ -20,11 +20,13 @@ struct RigidPlate::Box2D {
 std::optional<DefProblem> check(const RigidPlateDef& def) {
   for (const auto& [field, p] : {std::pair{"start", def.start}, std::pair{"end", def.end}})
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
-      return DefProblem{field, fmt::format("must be finite, not [{}, {}] m", p.x, p.y), "Give the plate's ends in m"};
+      return DefProblem{field, fmt::format("must be finite, not [{}, {}] m", p.x, p.y),
+                        "Give the plate's ends in m"};
   if (def.start.x == def.end.x && def.start.y == def.end.y)
     return DefProblem{"end", "is the same point as start", "Give the plate two distinct ends"};
   if (!(def.node_spacing > 0.0) || !std::isfinite(def.node_spacing))
-    return DefProblem{"node_spacing", fmt::format("must be a finite number > 0 m, not {}", def.node_spacing),
+    return DefProblem{"node_spacing",
+                      fmt::format("must be a finite number > 0 m, not {}", def.node_spacing),
                       "Set node_spacing in m, e.g. node_spacing = 1.0e-3"};
   return std::nullopt;
 }
@@ -56,9 +58,9 @@ RigidPlate::RigidPlate(const RigidPlateDef& def)
 
 RigidPlate::~RigidPlate() = default;
 
-std::size_t RigidPlate::recover_penetration(const std::vector<double>& x0, const std::vector<double>& y0,
-                                            std::vector<double>& x, std::vector<double>& y,
-                                            double clearance) const {
+std::size_t RigidPlate::recover_penetration(const std::vector<double>& x0,
+                                            const std::vector<double>& y0, std::vector<double>& x,
+                                            std::vector<double>& y, double clearance) const {
   const Vec2 a = def_.start, b = def_.end;
   const Vec2 t = (1.0 / norm(b - a)) * (b - a);
   const Vec2 left{-t.y, t.x};  // the fluid side's normal

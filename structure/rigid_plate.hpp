@@ -18,7 +18,8 @@ struct RigidPlateDef {
   double node_spacing = 0.0;  ///< target wall-node spacing, m (> 0); a node sits at the centre
 };
 
-/// The first problem of a plate's definition (equal or non-finite ends, a spacing <= 0), or nullopt.
+/// The first problem of a plate's definition (equal or non-finite ends, a spacing <= 0), or
+/// nullopt.
 std::optional<DefProblem> check(const RigidPlateDef& def);
 
 class RigidPlate final : public FixedTarget {

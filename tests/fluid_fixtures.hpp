@@ -29,7 +29,8 @@ inline WallNodes polyline(const std::vector<std::array<double, 2>>& corners, dou
   return w;
 }
 
-inline Particles block(int nx, int ny, double h, double x0, double y0, double vx = 0.0, double vy = 0.0) {
+inline Particles block(int nx, int ny, double h, double x0, double y0, double vx = 0.0,
+                       double vy = 0.0) {
   Particles P;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) P.push_back(x0 + i * h, y0 + j * h, vx, vy);

@@ -95,13 +95,13 @@ TEST_P(Seeding, NoElementNeedsRefiningAtTheStart) {
   const BodyDef b = body();
   const double h = GetParam().h;
   const fluid::Particles P = seed_body(b, h);
-  const fluid::Mesh mesh =
-      fluid::build_mesh(P.x, P.y, {}, {}, {}, fluid::MeshParams{h, 1.2, 0.4});
+  const fluid::Mesh mesh = fluid::build_mesh(P.x, P.y, {}, {}, {}, fluid::MeshParams{h, 1.2, 0.4});
   double largest = 0.0;
   for (const auto& t : mesh.triangles) {
     const auto i = static_cast<std::size_t>(t[0]), j = static_cast<std::size_t>(t[1]),
                k = static_cast<std::size_t>(t[2]);
-    largest = std::max(largest, std::abs(fluid::signed_area(P.x[i], P.y[i], P.x[j], P.y[j], P.x[k], P.y[k])));
+    largest = std::max(
+        largest, std::abs(fluid::signed_area(P.x[i], P.y[i], P.x[j], P.y[j], P.x[k], P.y[k])));
   }
   EXPECT_LE(largest, 1.5 * 0.5 * h * h);
   EXPECT_EQ(mesh.fragment_count, 1);
@@ -118,13 +118,13 @@ TEST_P(Seeding, RotatedBirdIsTheSameBird) {
   EXPECT_NEAR(alpha_shape_area(right, h), alpha_shape_area(down, h), 1e-9);
 }
 
-INSTANTIATE_TEST_SUITE_P(Birds, Seeding,
-                         ::testing::Values(SeedCase{"bird_hemi", 0.006}, SeedCase{"bird_hemi", 0.003},
-                                           SeedCase{"bird_flat", 0.006}, SeedCase{"bird_flat", 0.003}),
-                         [](const ::testing::TestParamInfo<SeedCase>& p) {
-                           return fmt::format("{}_{}mm", p.param.shape,
-                                              static_cast<int>(std::lround(p.param.h * 1e3)));
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Birds, Seeding,
+    ::testing::Values(SeedCase{"bird_hemi", 0.006}, SeedCase{"bird_hemi", 0.003},
+                      SeedCase{"bird_flat", 0.006}, SeedCase{"bird_flat", 0.003}),
+    [](const ::testing::TestParamInfo<SeedCase>& p) {
+      return fmt::format("{}_{}mm", p.param.shape, static_cast<int>(std::lround(p.param.h * 1e3)));
+    });
 
 TEST(Bodies, GeometryOfTheHemiBird) {
   const BodyDef b = hemi();
@@ -169,7 +169,8 @@ end = [0.4, 0.0]
                      body_lines);
 }
 
-const char* const kHemiLines = "shape = \"bird_hemi\"\ntip = [0.0, 0.015]\nradius = 0.06\nlength = 0.18\n";
+const char* const kHemiLines =
+    "shape = \"bird_hemi\"\ntip = [0.0, 0.015]\nradius = 0.06\nlength = 0.18\n";
 
 void expect_input_error(const std::string& text, const std::string& key, bool resolve = false) {
   try {
@@ -208,18 +209,22 @@ TEST(BodiesReader, BadBirdsAreInputErrors) {
   expect_input_error(bird_case("shape = \"bird_hemi\"\ntip = [0.0, 0.015]\nlength = 0.18\n"),
                      "body.bird.radius");
   try {
-    read_case_string(bird_case("shape = \"bird_flat\"\ntip = [0.0, 0.015]\nlength = 0.18\n"), "<t>", {});
+    read_case_string(bird_case("shape = \"bird_flat\"\ntip = [0.0, 0.015]\nlength = 0.18\n"), "<t>",
+                     {});
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("tip, radius, length"), std::string::npos) << e.what();
   }
-  expect_input_error(bird_case("shape = \"bird_hemi\"\ntip = [0.0, 0.015]\nradius = 0.0\nlength = 0.18\n"),
-                     "body.bird.radius");
-  expect_input_error(bird_case("shape = \"bird_hemi\"\ntip = [0.0, 0.015]\nradius = -0.06\nlength = 0.18\n"),
-                     "body.bird.radius");
+  expect_input_error(
+      bird_case("shape = \"bird_hemi\"\ntip = [0.0, 0.015]\nradius = 0.0\nlength = 0.18\n"),
+      "body.bird.radius");
+  expect_input_error(
+      bird_case("shape = \"bird_hemi\"\ntip = [0.0, 0.015]\nradius = -0.06\nlength = 0.18\n"),
+      "body.bird.radius");
   // length < 2R for a hemi.
-  expect_input_error(bird_case("shape = \"bird_hemi\"\ntip = [0.0, 0.015]\nradius = 0.06\nlength = 0.1\n"),
-                     "body.bird.length");
+  expect_input_error(
+      bird_case("shape = \"bird_hemi\"\ntip = [0.0, 0.015]\nradius = 0.06\nlength = 0.1\n"),
+      "body.bird.length");
   expect_input_error(bird_case(std::string(kHemiLines) + "direction = [0.0, 0.0]\n"),
                      "body.bird.direction");
   // A rectangle's key on a bird, and a bird's key on a rectangle.
@@ -228,10 +233,12 @@ TEST(BodiesReader, BadBirdsAreInputErrors) {
       bird_case("shape = \"rectangle\"\ncenter = [0.0, 0.1]\nsize = [0.1, 0.1]\nradius = 0.06\n"),
       "body.bird.radius");
   // Resolve: overlapping the plate, and too small for the spacing.
-  expect_input_error(bird_case("shape = \"bird_hemi\"\ntip = [0.0, 0.002]\nradius = 0.06\nlength = 0.18\n"),
-                     "body.bird", true);
-  expect_input_error(bird_case("shape = \"bird_flat\"\ntip = [0.0, 0.015]\nradius = 0.004\nlength = 0.18\n"),
-                     "body.bird", true);
+  expect_input_error(
+      bird_case("shape = \"bird_hemi\"\ntip = [0.0, 0.002]\nradius = 0.06\nlength = 0.18\n"),
+      "body.bird", true);
+  expect_input_error(
+      bird_case("shape = \"bird_flat\"\ntip = [0.0, 0.015]\nradius = 0.004\nlength = 0.18\n"),
+      "body.bird", true);
 }
 
 }  // namespace

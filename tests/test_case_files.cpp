@@ -58,7 +58,8 @@ TEST(CaseFiles, ThereAreCaseFiles) {
   EXPECT_FALSE(case_files().empty()) << "no *.toml in " << GANNET_SOURCE_DIR << "/cases";
 }
 
-class CaseFile : public gannet::test::TempDirTest, public ::testing::WithParamInterface<std::string> {};
+class CaseFile : public gannet::test::TempDirTest,
+                 public ::testing::WithParamInterface<std::string> {};
 
 TEST_P(CaseFile, RunsTenStepsWithSoundOutput) {
   const fs::path file(GetParam());
@@ -69,8 +70,9 @@ TEST_P(CaseFile, RunsTenStepsWithSoundOutput) {
   const double end = kSteps * *def.time.dt;
 
   const fs::path out = dir_ / "out";
-  const std::string command = fmt::format("'{}' run '{}' --set 'time.end={}' --set output.progress=false --out '{}'",
-                                          GANNET_BINARY, file.string(), end, out.string());
+  const std::string command =
+      fmt::format("'{}' run '{}' --set 'time.end={}' --set output.progress=false --out '{}'",
+                  GANNET_BINARY, file.string(), end, out.string());
   const gannet::test::CommandResult r = gannet::test::run_shell(command, dir_ / "gannet.log");
   ASSERT_EQ(r.code, 0) << command << "\n" << r.output;
 

@@ -17,9 +17,9 @@
 #include "cases/case_reader.hpp"
 #include "cases/default_case.hpp"
 #include "cases/target_registry.hpp"
-#include "support/case_errors.hpp"
 #include "structure/rigid_leading_edge.hpp"
 #include "structure/rigid_plate.hpp"
+#include "support/case_errors.hpp"
 
 namespace gannet::cases {
 namespace {
@@ -523,8 +523,8 @@ std::string edge_with_line(int n, const std::string& text) {
 }
 
 TEST_F(CaseReader, LeadingEdgeCaseReadsAndResolves) {
-  // cases/bird_leading_edge.toml: the pseudo leading edge of docs/validation.md, in m; dt = h/(3 u0)
-  // with h = 6 mm, u0 = 100 m/s; the explicit end 4 ms. Tolerance: round-off, 1e-12.
+  // cases/bird_leading_edge.toml: the pseudo leading edge of docs/validation.md, in m; dt = h/(3
+  // u0) with h = 6 mm, u0 = 100 m/s; the explicit end 4 ms. Tolerance: round-off, 1e-12.
   const CaseDef def = resolve_case(
       read_case_file(fs::path(GANNET_SOURCE_DIR) / "cases" / "bird_leading_edge.toml", {}));
   ASSERT_EQ(def.targets.size(), 1u);
@@ -547,8 +547,8 @@ TEST_F(CaseReader, LeadingEdgeCaseReadsAndResolves) {
   ASSERT_EQ(def.probes.size(), 1u);
   EXPECT_EQ(def.probes[0].target, "edge");
   // The off-axis variant resolves too, with its bird 20 mm sideways.
-  const CaseDef offset = resolve_case(read_case_file(
-      fs::path(GANNET_SOURCE_DIR) / "cases" / "bird_leading_edge_offset.toml", {}));
+  const CaseDef offset = resolve_case(
+      read_case_file(fs::path(GANNET_SOURCE_DIR) / "cases" / "bird_leading_edge_offset.toml", {}));
   EXPECT_EQ(offset.bodies[0].tip.x, 0.02);
 }
 
@@ -573,7 +573,8 @@ TEST_F(CaseReader, LeadingEdgeBadPointIsAnError) {
       error_of(edge_with_line(kEdgeStraightLine, "straight = [[0.0, -0.300, 1.0]]"));
   expect_located(m, kEdgeStraightLine, "target.edge.straight");
   EXPECT_TRUE(contains(m, "point 1 must be an array of 2 numbers"));
-  const std::string n = error_of(edge_with_line(kEdgeNoseLine, "nose = [[-0.04, -0.1], \"B\", [0.04, -0.1]]"));
+  const std::string n =
+      error_of(edge_with_line(kEdgeNoseLine, "nose = [[-0.04, -0.1], \"B\", [0.04, -0.1]]"));
   expect_located(n, kEdgeNoseLine, "target.edge.nose");
 }
 
@@ -594,8 +595,8 @@ TEST_F(CaseReader, LeadingEdgeWithoutApexIsAnError) {
 TEST_F(CaseReader, LeadingEdgeTinyNodeSpacingIsAnError) {
   // Below 2 b2_linearSlop at Box2D's scale: an InputError at node_spacing's line, the one after
   // straight's.
-  const std::string m =
-      error_of(edge_with_line(kEdgeStraightLine, "straight = [[0.0, -0.300]]\nnode_spacing = 1e-9"));
+  const std::string m = error_of(
+      edge_with_line(kEdgeStraightLine, "straight = [[0.0, -0.300]]\nnode_spacing = 1e-9"));
   expect_located(m, kEdgeStraightLine + 1, "target.edge.node_spacing");
 }
 
@@ -609,8 +610,8 @@ TEST_F(CaseReader, LeadingEdgeProbeFarFromOutlineIsAnError) {
   const std::string m = error_of(edge_with_line(kEdgeAtLine, "at = [0.0, 0.030]"));
   expect_located(m, kEdgeProbeLine, "probe.apex.at");
   // On the flank, 1 mm off it: accepted.
-  EXPECT_NO_THROW(resolve_case(read_case_string(edge_with_line(kEdgeAtLine, "at = [0.02, -0.024]"),
-                                                "<edge>", {})));
+  EXPECT_NO_THROW(resolve_case(
+      read_case_string(edge_with_line(kEdgeAtLine, "at = [0.02, -0.024]"), "<edge>", {})));
 }
 
 TEST_F(CaseReader, BodyOverlappingLeadingEdgeIsAnError) {

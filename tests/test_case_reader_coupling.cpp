@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "cases/case_reader.hpp"
-#include "support/case_errors.hpp"
 #include "cases/scenario.hpp"
+#include "support/case_errors.hpp"
 
 namespace gannet::cases {
 namespace {

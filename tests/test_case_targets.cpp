@@ -18,9 +18,9 @@
 
 #include "cases/case_reader.hpp"
 #include "cases/scenario.hpp"
-#include "support/case_errors.hpp"
 #include "structure/elastic_beam.hpp"
 #include "structure/rigid_body.hpp"
+#include "support/case_errors.hpp"
 
 namespace gannet::cases {
 namespace {
@@ -103,7 +103,9 @@ using test::with_line;
 
 class CaseTargets : public test::TempDirTest {
  protected:
-  CaseDef read(const std::string& text) { return resolve_case(read_case_file(path_ = write(text), {})); }
+  CaseDef read(const std::string& text) {
+    return resolve_case(read_case_file(path_ = write(text), {}));
+  }
 
   /// The message of the InputError that reading and resolving `text` throws ("" if none).
   std::string error_of(const std::string& text) { return test::case_error(path_ = write(text)); }
@@ -140,7 +142,8 @@ TEST_F(CaseTargets, RigidBodyCaseBuildsAHingedFlap) {
   EXPECT_NEAR(flap->mass(), 2.7, 1e-12 * 2.7);
   std::vector<std::string> keys;
   for (const auto& r : flap->report()) keys.push_back(r.key);
-  EXPECT_EQ(keys, (std::vector<std::string>{"fx", "fy", "angle", "tip.ux", "tip.uy", "kinetic_energy"}));
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{"fx", "fy", "angle", "tip.ux", "tip.uy", "kinetic_energy"}));
 }
 
 TEST_F(CaseTargets, ElasticBeamCaseBuildsAClampedBeam) {
@@ -176,9 +179,9 @@ TEST_F(CaseTargets, ToTomlRoundTripsMovingTargets) {
   }
   // A springs mount and a polygon too.
   const std::string springs = with_line(
-      with_line(with_line(with_line(kFlap, kMountLine, "mount = \"springs\""), kHingeLine,
-                          "ky = 1.0e5"),
-                kStiffnessLine, "lock_x = true"),
+      with_line(
+          with_line(with_line(kFlap, kMountLine, "mount = \"springs\""), kHingeLine, "ky = 1.0e5"),
+          kStiffnessLine, "lock_x = true"),
       kSizeLine, "size = [0.1, 0.01]");
   const CaseDef def = read(springs);
   EXPECT_EQ(def.targets[0].as<structure::RigidBodyDef>().mount, "springs");
@@ -226,7 +229,8 @@ TEST_F(CaseTargets, MissingHingeIsAnError) {
 }
 
 TEST_F(CaseTargets, DuplicateMonitorNamesAreAnError) {
-  const std::string text = std::string(kFlap) + "\n[[target.monitor]]\nname = \"tip\"\nat = [0.0, 0.0]\n";
+  const std::string text =
+      std::string(kFlap) + "\n[[target.monitor]]\nname = \"tip\"\nat = [0.0, 0.0]\n";
   expect_error(text, 32, "target.flap.monitor.tip.name", "names two monitors");
 }
 
@@ -235,8 +239,8 @@ TEST_F(CaseTargets, BadMonitorIsAnError) {
                "target.flap.monitor.tip.at", "an array of 2 numbers");
   expect_error(with_line(kFlap, kMonitorNameLine, "name = \"a.b\""), kMonitorNameLine,
                "target.flap.monitor[0].name", "without dots");
-  expect_error(with_line(kFlap, kMonitorAtLine, "where = [0.0, 0.0]"), kMonitorAtLine,
-               "where", "unknown key 'where'");
+  expect_error(with_line(kFlap, kMonitorAtLine, "where = [0.0, 0.0]"), kMonitorAtLine, "where",
+               "unknown key 'where'");
 }
 
 TEST_F(CaseTargets, BeamValuesOutOfRangeAreErrors) {
@@ -246,17 +250,17 @@ TEST_F(CaseTargets, BeamValuesOutOfRangeAreErrors) {
                "target.panel.thickness", "below the beam's length");
   expect_error(with_line(kBeam, kElementsLine, "elements = 0"), kElementsLine,
                "target.panel.elements", "an integer >= 1");
-  expect_error(with_line(kBeam, kEndConditionLine, "end_condition = \"welded\""),
-               kEndConditionLine, "target.panel.end_condition", "\"clamped\" or \"pinned\" or \"free\"");
+  expect_error(with_line(kBeam, kEndConditionLine, "end_condition = \"welded\""), kEndConditionLine,
+               "target.panel.end_condition", "\"clamped\" or \"pinned\" or \"free\"");
   expect_error(with_line(kBeam, kBeamStartLine, "start = [0.1, -0.002]"), 19, "target.panel.end",
                "the same point as start");
 }
 
 TEST_F(CaseTargets, SelfCrossingPolygonIsAnErrorAtOutline) {
-  const std::string text = with_line(
-      with_line(with_line(kFlap, 20, "shape = \"polygon\""), 21,
-                "outline = [[-0.05, 0.0], [0.05, -0.01], [0.05, 0.0], [-0.05, -0.01]]"),
-      kSizeLine, "");
+  const std::string text =
+      with_line(with_line(with_line(kFlap, 20, "shape = \"polygon\""), 21,
+                          "outline = [[-0.05, 0.0], [0.05, -0.01], [0.05, 0.0], [-0.05, -0.01]]"),
+                kSizeLine, "");
   expect_error(text, 21, "target.flap.outline", "crosses itself");
 }
 
@@ -267,8 +271,8 @@ TEST_F(CaseTargets, RunWritesTheRigidBodyColumns) {
   const fs::path out = dir_ / "out", log = dir_ / "gannet.log";
   // dt = h/(3 u0) = 66.7 us: 5 steps.
   const test::CommandResult r = test::run_shell(
-      fmt::format("'{}' run '{}' --set time.end=3.3e-4 --set output.progress=false --out '{}'", GANNET_BINARY,
-                  file.string(), out.string()),
+      fmt::format("'{}' run '{}' --set time.end=3.3e-4 --set output.progress=false --out '{}'",
+                  GANNET_BINARY, file.string(), out.string()),
       log);
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string history = test::read_text(out / "history.csv");

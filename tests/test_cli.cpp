@@ -25,8 +25,8 @@ class Cli : public gannet::test::TempDirTest {
  protected:
   /// Runs `gannet ARGS` (ARGS quoted for the shell by the caller) in the test's folder.
   Result gannet(const std::string& args) const {
-    return gannet::test::run_shell(fmt::format("cd '{}' && '{}' {}", dir_.string(), GANNET_BINARY, args),
-                                   dir_ / "output.txt");
+    return gannet::test::run_shell(
+        fmt::format("cd '{}' && '{}' {}", dir_.string(), GANNET_BINARY, args), dir_ / "output.txt");
   }
 };
 
@@ -39,9 +39,10 @@ TEST_F(Cli, MissingCaseFileExitsWith2AndNamesIt) {
 
 TEST_F(Cli, BadCaseExitsWith2AndNamesFileLineKey) {
   // A negative density at line 3: exit 2, with file, line and key.
-  write("[fluid]\nspacing = 1.0e-3\ndensity = -5.0\n\n[[body]]\nname = \"b\"\n"
-        "shape = \"rectangle\"\ncenter = [0, 0]\nsize = [0.01, 0.01]\n",
-        "bad.toml");
+  write(
+      "[fluid]\nspacing = 1.0e-3\ndensity = -5.0\n\n[[body]]\nname = \"b\"\n"
+      "shape = \"rectangle\"\ncenter = [0, 0]\nsize = [0.01, 0.01]\n",
+      "bad.toml");
   const Result r = gannet("run bad.toml");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "bad.toml:3: 'fluid.density'"));
@@ -111,7 +112,7 @@ TEST_F(Cli, NumericalFailureWritesTheLastGoodStateAndExits3) {
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_TRUE(contains(r.output, "numerical failure"));
   EXPECT_TRUE(contains(r.output, "Picard iterations did not converge"));
-  EXPECT_TRUE(contains(r.output, "near ("));  // where
+  EXPECT_TRUE(contains(r.output, "near ("));     // where
   EXPECT_TRUE(contains(r.output, "from t = "));  // when
   // The last good state: the history up to the failed step, and its VTK frame.
   std::ifstream history(dir_ / "run" / "history.csv");

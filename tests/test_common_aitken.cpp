@@ -21,7 +21,8 @@ TEST(CommonAitken, SecantFactorSolvesALinearFixedPointInOneStep) {
     const double omega0 = 0.5;
     const double x0 = 0.0, r0 = residual(x0);
     const double x1 = x0 + omega0 * r0, r1 = residual(x1);
-    const double omega1 = aitken_factor(omega0, r0 * (r1 - r0), (r1 - r0) * (r1 - r0), AitkenRule{});
+    const double omega1 =
+        aitken_factor(omega0, r0 * (r1 - r0), (r1 - r0) * (r1 - r0), AitkenRule{});
     SCOPED_TRACE(a);
     EXPECT_NEAR(omega1, 1.0 / (1.0 - a), 1e-12 * std::abs(1.0 / (1.0 - a)));
     EXPECT_NEAR(x1 + omega1 * r1, fixed, 1e-12 * std::abs(fixed));
@@ -31,10 +32,10 @@ TEST(CommonAitken, SecantFactorSolvesALinearFixedPointInOneStep) {
 // The raw factor -omega num / den is clamped into [lo, hi]; exact (the bounds are returned).
 TEST(CommonAitken, RuleBoundsTheFactor) {
   const AitkenRule picard{0.1, 1.0, 1.0};
-  EXPECT_EQ(aitken_factor(0.5, -1.0, 0.25, picard), 1.0);     // raw 2
-  EXPECT_EQ(aitken_factor(0.5, -0.01, 1.0, picard), 0.1);     // raw 0.005
-  EXPECT_EQ(aitken_factor(0.5, -1.0, 1.0, picard), 0.5);      // raw 0.5, inside
-  EXPECT_EQ(aitken_factor(0.5, 1.0, 1.0, picard), 0.1);       // raw -0.5
+  EXPECT_EQ(aitken_factor(0.5, -1.0, 0.25, picard), 1.0);       // raw 2
+  EXPECT_EQ(aitken_factor(0.5, -0.01, 1.0, picard), 0.1);       // raw 0.005
+  EXPECT_EQ(aitken_factor(0.5, -1.0, 1.0, picard), 0.5);        // raw 0.5, inside
+  EXPECT_EQ(aitken_factor(0.5, 1.0, 1.0, picard), 0.1);         // raw -0.5
   EXPECT_EQ(aitken_factor(0.5, 1.0, 1.0, AitkenRule{}), -0.5);  // unbounded: negative is kept
 }
 
@@ -46,6 +47,8 @@ TEST(CommonAitken, NoSecantAndDegenerateFactors) {
   EXPECT_EQ(aitken_factor(0.3, 1.0, std::numeric_limits<double>::quiet_NaN(), AitkenRule{}), 0.3);
   EXPECT_EQ(aitken_factor(0.3, 0.0, 1.0, AitkenRule{}), 0.3);  // raw 0
   const double huge = std::numeric_limits<double>::max();
-  EXPECT_EQ(aitken_factor(0.3, -huge, std::numeric_limits<double>::denorm_min(), AitkenRule{}), 0.3);
-  EXPECT_EQ(aitken_factor(0.3, 0.0, 1.0, AitkenRule{0.5, 1.0, std::nullopt}), 0.5);  // kept, clamped
+  EXPECT_EQ(aitken_factor(0.3, -huge, std::numeric_limits<double>::denorm_min(), AitkenRule{}),
+            0.3);
+  EXPECT_EQ(aitken_factor(0.3, 0.0, 1.0, AitkenRule{0.5, 1.0, std::nullopt}),
+            0.5);  // kept, clamped
 }

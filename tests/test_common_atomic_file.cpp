@@ -23,7 +23,6 @@ namespace fs = std::filesystem;
 
 class AtomicFile : public gannet::test::TempDirTest {
  protected:
-
   /// The names of the files in the test's folder, sorted, comma-separated.
   std::string listing() const {
     std::vector<std::string> names;
@@ -38,7 +37,6 @@ class AtomicFile : public gannet::test::TempDirTest {
     text << std::ifstream(p).rdbuf();
     return text.str();
   }
-
 };
 
 TEST_F(AtomicFile, WritesTheContent) {

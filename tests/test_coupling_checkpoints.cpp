@@ -123,7 +123,8 @@ class FlakyWall final : public structure::Target {
   }
   void advance(double) override {
     ++calls_;
-    if (calls_ == fail_at_ || calls_ == fail_also_) throw NumericalError("the flaky wall failed on purpose");
+    if (calls_ == fail_at_ || calls_ == fail_also_)
+      throw NumericalError("the flaky wall failed on purpose");
   }
   void save_state() override { ++saves_; }
   void restore_state() override { ++restores_; }
@@ -148,7 +149,8 @@ fluid::Particles free_block() {
 }
 
 /// The free block beside a flaky wall that throws at its `fail_at`-th advance (and its
-/// `fail_also`-th), coupled by `def` with dt = kDt, initialized; `flaky`, when given, gets the wall.
+/// `fail_also`-th), coupled by `def` with dt = kDt, initialized; `flaky`, when given, gets the
+/// wall.
 std::unique_ptr<Simulation> flaky_simulation(CouplingDef def, int fail_at, int fail_also = 0,
                                              const FlakyWall** flaky = nullptr) {
   auto wall = std::make_unique<FlakyWall>(fail_at);
@@ -217,7 +219,8 @@ TEST(CouplingCheckpoints, AFailureAfterTheFluidStepIsRetriedFromBothCheckpoints)
 
 TEST(CouplingCheckpoints, WithoutAHoldTheStepAfterARetryGrowsBackAtOnce) {
   // hold_steps = 0: the rule before the hold, dt doubles on the step after the retried one.
-  const fluid::FluidSolver reference = stepped_by_hand(free_block(), {kDt, kDt, 0.5 * kDt, kDt, kDt});
+  const fluid::FluidSolver reference =
+      stepped_by_hand(free_block(), {kDt, kDt, 0.5 * kDt, kDt, kDt});
   CouplingDef def;
   def.end_time = 1.0;
   def.hold_steps = 0;

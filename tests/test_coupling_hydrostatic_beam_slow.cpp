@@ -34,9 +34,9 @@ constexpr double kThickness = 0.05;   // t, m
 constexpr double kRhoPlate = 2700.0;  // kg/m^3, aluminium
 constexpr double kE = 67.5e9;         // Pa
 constexpr double kNu = 0.34;
-constexpr double kH = 0.05;           // particle spacing, m
-constexpr double kDt = 5.0e-4;        // s
-constexpr double kEnd = 0.1;          // s
+constexpr double kH = 0.05;               // particle spacing, m
+constexpr double kDt = 5.0e-4;            // s
+constexpr double kEnd = 0.1;              // s
 constexpr double kReference = -6.860e-5;  // m, the formula above
 
 /// A fixed straight wall from a to b, m, with nodes at most h apart.
@@ -95,7 +95,8 @@ TEST(HydrostaticBeam, MidSpanDeflectionSettlesAtTheClampedPlateValue) {
   bd.monitors = {{"mid", {0.5 * kSpan, -0.5 * kThickness}}};
 
   std::vector<std::unique_ptr<structure::Target>> targets;
-  targets.push_back(std::make_unique<SideWall>("left", Vec2{0.0, kDepth + kH}, Vec2{0.0, 0.5 * kH}, kH));
+  targets.push_back(
+      std::make_unique<SideWall>("left", Vec2{0.0, kDepth + kH}, Vec2{0.0, 0.5 * kH}, kH));
   targets.push_back(std::make_unique<structure::ElasticBeam>(bd));
   targets.push_back(
       std::make_unique<SideWall>("right", Vec2{kSpan, 0.5 * kH}, Vec2{kSpan, kDepth + kH}, kH));
@@ -117,7 +118,8 @@ TEST(HydrostaticBeam, MidSpanDeflectionSettlesAtTheClampedPlateValue) {
     w.push_back(plate->monitor_displacement(0).y);
   }
   sim.finalize();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // Settled: the mean over the last 10% of the run, which moves less than 1% within it.
   const std::size_t tail = std::max<std::size_t>(1, w.size() / 10);
@@ -125,9 +127,10 @@ TEST(HydrostaticBeam, MidSpanDeflectionSettlesAtTheClampedPlateValue) {
   for (std::size_t k = w.size() - tail; k < w.size(); ++k)
     mean += w[k], lo = std::min(lo, w[k]), hi = std::max(hi, w[k]);
   mean /= static_cast<double>(tail);
-  std::printf("hydrostatic beam: w(L/2) = %.4e m (reference %.4e m, ratio %.4f), last 10%% in "
-              "[%.4e, %.4e] m, %zu steps in %.1f s\n",
-              mean, kReference, mean / kReference, lo, hi, w.size(), seconds);
+  std::printf(
+      "hydrostatic beam: w(L/2) = %.4e m (reference %.4e m, ratio %.4f), last 10%% in "
+      "[%.4e, %.4e] m, %zu steps in %.1f s\n",
+      mean, kReference, mean / kReference, lo, hi, w.size(), seconds);
   EXPECT_LT(hi - lo, 0.01 * std::abs(kReference)) << "not settled";
   EXPECT_NEAR(mean, kReference, 0.05 * std::abs(kReference));
 }

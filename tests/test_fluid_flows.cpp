@@ -11,7 +11,6 @@
 using namespace gannet::fluid;
 using namespace gannet::fluid::fixtures;
 
-
 // A water column at rest in a tank under gravity: p = rho g (H - y), with H the free surface,
 // along the floor and the side walls within 2%, and speeds under 1e-3 m/s after 200 steps.
 // Particles sit at cell centres, h/2 from the walls, so the contact distance is 0.6 h here; the
@@ -25,8 +24,8 @@ void check_hydrostatic_column(LinearSolverKind solver) {
   def.linear_solver = solver;
   def.contact_distance = 0.6;
   const double top = (n - 0.5) * h;
-  std::vector<std::array<double, 2>> tank{{0.0, top}, {0.0, 0.5 * h}, {0.0, 0.0}, {n * h, 0.0},
-                                          {n * h, 0.5 * h}, {n * h, top}};
+  std::vector<std::array<double, 2>> tank{{0.0, top},   {0.0, 0.5 * h},   {0.0, 0.0},
+                                          {n * h, 0.0}, {n * h, 0.5 * h}, {n * h, top}};
   const WallNodes walls = polyline(tank, h);
   FluidSolver fluid(def, block(n, n, h, 0.5 * h, 0.5 * h));
   const double dt = 1e-3;  // s
@@ -37,7 +36,8 @@ void check_hydrostatic_column(LinearSolverKind solver) {
   for (std::size_t j = 0; j < walls.size(); ++j) {
     if (!loads.wet[j] || walls.y[j] > top - 2 * h) continue;
     const double exact = kRho * g * (top - walls.y[j]);
-    EXPECT_NEAR(loads.p[j], exact, 0.02 * exact) << "wall node at (" << walls.x[j] << ", " << walls.y[j] << ")";
+    EXPECT_NEAR(loads.p[j], exact, 0.02 * exact)
+        << "wall node at (" << walls.x[j] << ", " << walls.y[j] << ")";
     ++checked;
   }
   EXPECT_GT(checked, 20);
@@ -51,7 +51,9 @@ void check_hydrostatic_column(LinearSolverKind solver) {
   EXPECT_NEAR(fy, -kRho * g * fluid.area(), 0.02 * kRho * g * fluid.area());
 }
 
-TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepth) { check_hydrostatic_column(LinearSolverKind::umfpack); }
+TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepth) {
+  check_hydrostatic_column(LinearSolverKind::umfpack);
+}
 TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepthWithFgmres) {
   check_hydrostatic_column(LinearSolverKind::fgmres);
 }
@@ -76,7 +78,8 @@ void check_translating_block(LinearSolverKind solver) {
     pmax = std::max(pmax, std::abs(P.p[i]));
     const double x = P.x[i] - u0 * dt * steps, y = P.y[i];
     const long ix = std::lround(x / h), iy = std::lround(y / h);
-    drift = std::max(drift, std::hypot(x - static_cast<double>(ix) * h, y - static_cast<double>(iy) * h));
+    drift = std::max(drift,
+                     std::hypot(x - static_cast<double>(ix) * h, y - static_cast<double>(iy) * h));
     sites.insert({ix, iy});
   }
   EXPECT_EQ(sites.size(), start.size());

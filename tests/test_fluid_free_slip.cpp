@@ -30,7 +30,8 @@ Mesh walls_only(const WallNodes& w) {
 // right-angle corner, the diagonal; at a lone node, +x. Tolerance 1e-15 (unit vectors).
 TEST(FluidFreeSlip, TangentsOfAPolyline) {
   WallNodes w = polyline({{0.0, 0.0}, {2 * kH, 0.0}, {2 * kH, 2 * kH}}, kH);
-  w.x.push_back(1.0), w.y.push_back(1.0), w.vx.push_back(0.0), w.vy.push_back(0.0), w.owner.push_back(1);
+  w.x.push_back(1.0), w.y.push_back(1.0), w.vx.push_back(0.0), w.vy.push_back(0.0),
+      w.owner.push_back(1);
   ASSERT_EQ(w.size(), 6u);
   const std::vector<gannet::Vec2> t = wall_tangents(w);
   const double r = std::sqrt(0.5);
@@ -76,8 +77,8 @@ TEST(FluidFreeSlip, DryNodeTakesTheParticlesSlip) {
   m.particle_count = 1, m.wall_count = 2;
   m.triangles = {{1, 2, 0}};
   m.in_element.assign(3, 1);
-  const std::vector<double> c =
-      departure_slip(P, w, std::vector<char>(2, 0), std::vector<double>(2, 0.0), m, wall_tangents(w), 1e-4);
+  const std::vector<double> c = departure_slip(
+      P, w, std::vector<char>(2, 0), std::vector<double>(2, 0.0), m, wall_tangents(w), 1e-4);
   EXPECT_NEAR(c[0], 3.0, 3e-15);
   EXPECT_NEAR(c[1], 3.0, 3e-15);
 }

@@ -31,7 +31,8 @@ struct ImpactSystem {
       }
     WallNodes walls;
     for (int k = -4; k <= 20; ++k) {
-      walls.x.push_back(k * h), walls.y.push_back(0.0), walls.vx.push_back(0.0), walls.vy.push_back(0.0);
+      walls.x.push_back(k * h), walls.y.push_back(0.0), walls.vx.push_back(0.0),
+          walls.vy.push_back(0.0);
       walls.owner.push_back(0);
       if (k > -4) walls.segments.push_back({k + 3, k + 4});
     }

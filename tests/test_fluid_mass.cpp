@@ -14,7 +14,9 @@ using namespace gannet::fluid::fixtures;
 
 namespace {
 
-double total(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+double total(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0);
+}
 
 double max_speed(const Particles& P) {
   double u = 0.0;

@@ -1,4 +1,5 @@
-// The alpha-shape, the free surface, the fragments and the contact test (docs/design.md, "One time step").
+// The alpha-shape, the free surface, the fragments and the contact test (docs/design.md, "One time
+// step").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -42,7 +43,8 @@ TEST(AlphaShape, SquareLatticeKeepsAllTrianglesAndItsPerimeterIsTheFreeSurface) 
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const bool perimeter = i == 0 || j == 0 || i == n - 1 || j == n - 1;
-      EXPECT_EQ(static_cast<bool>(m.free_surface[j * n + i]), perimeter) << "particle " << i << "," << j;
+      EXPECT_EQ(static_cast<bool>(m.free_surface[j * n + i]), perimeter)
+          << "particle " << i << "," << j;
     }
   EXPECT_EQ(m.fragment_count, 1);
 }
@@ -110,8 +112,8 @@ TEST(Fragments, AFilmOneParticleThickOnAWallDoesNotJoinTwoBodies) {
   for (int i = 0; i <= 30; ++i) wx.push_back(i * h), wy.push_back(0.0);
   for (int i = 0; i < 30; ++i) segments.push_back({i, i + 1});  // fluid above (on the left)
   Points p;
-  p.lattice(5, 4, h, 2 * h, 0.5 * h);                        // block A, x in [2h, 6h]
-  p.lattice(5, 4, h, 21 * h, 0.5 * h);                       // block B, x in [21h, 25h]
+  p.lattice(5, 4, h, 2 * h, 0.5 * h);   // block A, x in [2h, 6h]
+  p.lattice(5, 4, h, 21 * h, 0.5 * h);  // block B, x in [21h, 25h]
   const std::size_t film_begin = p.x.size();
   for (int i = 7; i <= 20; ++i) p.x.push_back(i * h), p.y.push_back(0.5 * h);  // the film
   const Mesh m = build_mesh(p.x, p.y, wx, wy, segments, kParams);

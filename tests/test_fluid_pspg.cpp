@@ -14,7 +14,8 @@ using namespace gannet::fluid;
 // lumped mass rho A/3 = 166.667 kg/m.
 TEST(PspgElement, MatchesHandValues) {
   ElementParams q;
-  q.density = 1000.0, q.viscosity = 1e-3, q.gx = 0.0, q.gy = -10.0, q.scaling_velocity = 1.0, q.dt = 0.1;
+  q.density = 1000.0, q.viscosity = 1e-3, q.gx = 0.0, q.gy = -10.0, q.scaling_velocity = 1.0,
+  q.dt = 0.1;
   const ElementSystem e = pspg_element({0, 1, 0}, {0, 0, 1}, {1, 1, 1}, {2, 2, 2}, q);
   const double tau = std::sqrt(0.5 / std::numbers::pi);
   EXPECT_NEAR(e.area, 0.5, 1e-15);

@@ -17,7 +17,9 @@ namespace {
 
 constexpr double kH = 0.001;  // m
 
-double total(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+double total(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0);
+}
 
 Mesh mesh_of(const Particles& P) {
   return build_mesh(P.x, P.y, {}, {}, {}, MeshParams{kH, 1.2, 0.4});
@@ -63,8 +65,10 @@ TEST(FluidVolumeCorrection, RatesCorrectAKnownDeficit) {
     const double A = total(owned);
     for (std::size_t i = 0; i < P.size(); ++i) P.volume[i] = owned[i] * (1.0 + d);
     const double V = total(P.volume);
-    const std::vector<double> change = volume_corrections(P, mesh, WallNodes{}, beta, fragments_by_id(P, mesh));
-    const double target = std::clamp(-beta * (A - V) / A, -kMaxVolumeCorrection, kMaxVolumeCorrection);
+    const std::vector<double> change =
+        volume_corrections(P, mesh, WallNodes{}, beta, fragments_by_id(P, mesh));
+    const double target =
+        std::clamp(-beta * (A - V) / A, -kMaxVolumeCorrection, kMaxVolumeCorrection);
     const double rate = kCorrectionSmoothing * target;
     SCOPED_TRACE(d);
     ASSERT_EQ(change.size(), mesh.triangles.size());
@@ -86,10 +90,12 @@ TEST(FluidVolumeCorrection, RateIsSmoothedFromTheLastOne) {
   const Mesh mesh = mesh_of(P);
   const std::vector<double> owned = owned_volumes(mesh, P.x, P.y, {}, {});
   const double A = total(owned), s0 = 1e-3, beta = 0.5, d = 0.004;
-  for (std::size_t i = 0; i < P.size(); ++i) P.volume[i] = owned[i] * (1.0 + d), P.dilatation[i] = s0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.volume[i] = owned[i] * (1.0 + d), P.dilatation[i] = s0;
   const double V = total(P.volume);
   const std::vector<double> change = volume_corrections(P, mesh, WallNodes{}, beta, {});
-  const double target = std::clamp(-beta * (A - V) / A, -kMaxVolumeCorrection, kMaxVolumeCorrection);
+  const double target =
+      std::clamp(-beta * (A - V) / A, -kMaxVolumeCorrection, kMaxVolumeCorrection);
   const double rate = s0 + kCorrectionSmoothing * (target - s0);
   EXPECT_NEAR(total(change), rate * A, 1e-12 * rate * A);
 }
@@ -100,16 +106,17 @@ TEST(FluidVolumeCorrection, RateIsSmoothedFromTheLastOne) {
 // area and passes the rest on. The body gains both; the total is unchanged. Reference: those
 // sums; tolerance 1e-12 relative.
 TEST(FluidVolumeCorrection, SpraySettlesOnTheNearestBody) {
-  Particles P = block(10, 10, kH, 0.0, 0.0);           // the body
-  append(P, block(3, 3, kH, 20 * kH, 0.0));            // a spray fragment
-  P.push_back(40 * kH, 0.0, 0.0, 0.0);                 // a lone particle
+  Particles P = block(10, 10, kH, 0.0, 0.0);  // the body
+  append(P, block(3, 3, kH, 20 * kH, 0.0));   // a spray fragment
+  P.push_back(40 * kH, 0.0, 0.0, 0.0);        // a lone particle
   const Mesh mesh = mesh_of(P);
   ASSERT_EQ(mesh.fragment_count, 2);
   const std::size_t lone = P.size() - 1;
   ASSERT_EQ(mesh.fragment[lone], -1);
   const std::vector<double> owned = owned_volumes(mesh, P.x, P.y, {}, {});
   const int body = mesh.fragment[0], spray = mesh.fragment[100];
-  for (std::size_t i = 0; i < P.size(); ++i) P.volume[i] = mesh.fragment[i] == spray ? 1.5 * owned[i] : owned[i];
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.volume[i] = mesh.fragment[i] == spray ? 1.5 * owned[i] : owned[i];
   P.volume[lone] = kH * kH;
   P.flags[lone] = kInElement;
   const double before = total(P.volume);
@@ -134,7 +141,8 @@ TEST(FluidVolumeCorrection, SplitSharesTheVolumeByArea) {
   ASSERT_EQ(mesh.fragment_count, 2);
   const std::vector<double> owned = owned_volumes(mesh, P.x, P.y, {}, {});
   const int first = mesh.fragment[0];
-  for (std::size_t i = 0; i < P.size(); ++i) P.volume[i] = owned[i] * (mesh.fragment[i] == first ? 1.2 : 0.9);
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.volume[i] = owned[i] * (mesh.fragment[i] == first ? 1.2 : 0.9);
   FragmentsById previous;
   for (std::size_t i = 0; i < P.size(); ++i) previous.emplace(P.id[i], 0);  // one parent
   const double before = total(P.volume);

@@ -28,7 +28,9 @@ struct Triangle {
   }
 };
 
-ElementParams params() { return ElementParams{kRho, 1e-3, 0.0, 0.0, 1.0, 1e-4}; }
+ElementParams params() {
+  return ElementParams{kRho, 1e-3, 0.0, 0.0, 1.0, 1e-4};
+}
 
 }  // namespace
 

@@ -47,7 +47,6 @@ std::vector<std::string> lines_of(const std::string& text) {
 // A fresh, empty folder per test.
 class PostprocTest : public gannet::test::TempDirTest {
  protected:
-
   // Every file name in the folder, to check that no temporary is left behind.
   std::vector<std::string> listing() const {
     std::vector<std::string> names;

@@ -12,11 +12,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <set>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -59,11 +59,12 @@ class RenderTest : public ::testing::Test {
     fs::remove_all(*dir_);
     run_rc_ = run(std::string(GANNET_BINARY) +
                   " run --set time.end=3.4e-4 --set output.vtk_interval=1e-4"
-                  " --set output.progress=false --out '" + dir_->string() + "' > '" +
+                  " --set output.progress=false --out '" +
+                  dir_->string() + "' > '" +
                   (fs::temp_directory_path() / "gannet_test_render_run.log").string() + "' 2>&1");
     if (run_rc_ == 0)
-      render_rc_ = run(std::string(GANNET_BINARY) + " render '" + dir_->string() +
-                       "' --field pressure");
+      render_rc_ =
+          run(std::string(GANNET_BINARY) + " render '" + dir_->string() + "' --field pressure");
   }
   static void TearDownTestSuite() {
     std::error_code ec;
@@ -118,7 +119,8 @@ TEST_F(RenderTest, FluidColoursSitWhereTheFluidIs) {
   auto rgb = [&](int col, int row_from_top) {
     std::array<int, 3> c{};
     for (int k = 0; k < 3; ++k)
-      c[k] = static_cast<int>(img->GetScalarComponentAsDouble(col, dims[1] - 1 - row_from_top, 0, k));
+      c[k] =
+          static_cast<int>(img->GetScalarComponentAsDouble(col, dims[1] - 1 - row_from_top, 0, k));
     return c;
   };
   const std::array<int, 3> white{255, 255, 255};
@@ -152,7 +154,8 @@ TEST(Render, MissingFolderIsBadInput) {
 }
 
 TEST(Render, FolderWithoutPvdIsBadInput) {
-  const fs::path empty = fs::temp_directory_path() / ("gannet_test_render_empty_" + std::to_string(::getpid()));
+  const fs::path empty =
+      fs::temp_directory_path() / ("gannet_test_render_empty_" + std::to_string(::getpid()));
   fs::create_directories(empty);
   EXPECT_EQ(run(std::string(GANNET_BINARY) + " render '" + empty.string() + "' 2>/dev/null"), 2);
   fs::remove_all(empty);

@@ -12,7 +12,9 @@ using gannet::structure::BSpline;
 
 namespace {
 // docs/validation.md, the pseudo leading edge: A = (-40, -100), B = (0, 100), C = (40, -100) mm.
-BSpline nose() { return BSpline({{-0.040, -0.100}, {0.0, 0.100}, {0.040, -0.100}}, 2); }
+BSpline nose() {
+  return BSpline({{-0.040, -0.100}, {0.0, 0.100}, {0.040, -0.100}}, 2);
+}
 BSpline cubic() {
   return BSpline({{0.0, 0.0}, {0.1, 0.3}, {0.4, 0.35}, {0.5, 0.1}, {0.8, -0.2}, {1.0, 0.0}}, 3);
 }
@@ -35,7 +37,8 @@ TEST(BSpline, NoseApexAndRadius) {
   EXPECT_NEAR(apex.x, 0.0, 1e-15);
   EXPECT_NEAR(apex.y, 0.0, 1e-15);
   EXPECT_NEAR(s.derivative(0.5).y, 0.0, 1e-15);  // horizontal tangent
-  // Exact: C' = C - A = (80, 0) mm, C'' = 2 (A - 2B + C) = (0, -800) mm, so R = 80^3 / (80 * 800) = 8 mm.
+  // Exact: C' = C - A = (80, 0) mm, C'' = 2 (A - 2B + C) = (0, -800) mm, so R = 80^3 / (80 * 800) =
+  // 8 mm.
   const double k = s.curvature(0.5);
   EXPECT_LT(k, 0.0);  // it turns clockwise, left to right over the top
   EXPECT_NEAR(1.0 / std::abs(k), 0.008, 0.008 * 1e-9);
@@ -84,8 +87,10 @@ TEST(BSpline, ArcLengthSamplingIsEven) {
   EXPECT_EQ(us.back(), 1.0);
   double lo = 1e9, hi = 0.0;
   for (std::size_t i = 0; i + 1 < us.size(); ++i) {
-    EXPECT_NEAR(s.length(us[i], us[i + 1]), s.length() / n, 1e-10);  // arcs equal to the Newton tolerance
-    const double chord = std::hypot(s.point(us[i + 1]).x - s.point(us[i]).x, s.point(us[i + 1]).y - s.point(us[i]).y);
+    EXPECT_NEAR(s.length(us[i], us[i + 1]), s.length() / n,
+                1e-10);  // arcs equal to the Newton tolerance
+    const double chord = std::hypot(s.point(us[i + 1]).x - s.point(us[i]).x,
+                                    s.point(us[i + 1]).y - s.point(us[i]).y);
     lo = std::min(lo, chord), hi = std::max(hi, chord);
   }
   // Chords differ from equal arcs by s^2/(24 R^2) < 0.1% at the 8 mm nose: 1% asked.

@@ -1,4 +1,5 @@
-// RigidLeadingEdge: the pseudo leading edge of docs/validation.md (nose A, B, C; straight C -> D -> A).
+// RigidLeadingEdge: the pseudo leading edge of docs/validation.md (nose A, B, C; straight C -> D ->
+// A).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,7 +40,8 @@ TEST(RigidLeadingEdge, NodesFollowTheOutline) {
   EXPECT_NEAR(static_cast<double>(w.x.size()), perimeter / 0.001, 2.0);
   // A node exactly at the apex (0, 0).
   bool apex = false;
-  for (std::size_t i = 0; i < w.x.size(); ++i) apex = apex || (std::abs(w.x[i]) <= 1e-12 && std::abs(w.y[i]) <= 1e-12);
+  for (std::size_t i = 0; i < w.x.size(); ++i)
+    apex = apex || (std::abs(w.x[i]) <= 1e-12 && std::abs(w.y[i]) <= 1e-12);
   EXPECT_TRUE(apex);
   EXPECT_NEAR(le.apex().x, 0.0, 1e-12);
   EXPECT_NEAR(le.apex().y, 0.0, 1e-12);
@@ -86,7 +88,8 @@ TEST(RigidLeadingEdge, PushOut) {
   EXPECT_NEAR(le.distance(q), 1e-4, 1e-12);
   // Inside under the middle of the straight side D -> A: out along its normal, at 1e-4 m.
   const Vec2 mid{-0.020, -0.200};
-  const Vec2 n{-0.2 / std::hypot(0.04, 0.2), -0.04 / std::hypot(0.04, 0.2)};  // outward normal of D -> A
+  const Vec2 n{-0.2 / std::hypot(0.04, 0.2),
+               -0.04 / std::hypot(0.04, 0.2)};  // outward normal of D -> A
   const Vec2 r = le.push_out(mid - 0.002 * n, 1e-4);
   EXPECT_FALSE(le.inside(r));
   EXPECT_NEAR(le.distance(r), 1e-4, 1e-12);

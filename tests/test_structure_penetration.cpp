@@ -13,7 +13,8 @@ using namespace gannet::structure;
 
 TEST(PenetrationRecovery, PlatePutsACrossingParticleBackAboveWhereItCrossed) {
   RigidPlateDef def;
-  def.start = {-0.1, 0.0}, def.end = {0.1, 0.0}, def.node_spacing = 0.001;  // fluid above (left of start -> end)
+  def.start = {-0.1, 0.0}, def.end = {0.1, 0.0},
+  def.node_spacing = 0.001;  // fluid above (left of start -> end)
   const RigidPlate plate(def);
   const double clearance = 2.5e-4;  // m
   // 0: crosses at x = 0.02; 1: stays above; 2: passes beside the plate's end; 3: crosses upward.

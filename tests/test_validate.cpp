@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "validation/validate.hpp"
+#include "common/error.hpp"
 #include "validation/metrics.hpp"
 #include "validation/report.hpp"
 #include "validation/runner.hpp"
-#include "common/error.hpp"
+#include "validation/validate.hpp"
 
 namespace {
 
@@ -147,7 +147,8 @@ TEST(ValidateMetrics, AreaDriftIsTheLargestSignedDeviation) {
   EXPECT_NEAR(max_relative_drift(area, initial), -0.03, 1e-12);
   const std::vector<double> grows{2.0e-3, 2.062e-3, 2.01e-3};
   EXPECT_NEAR(max_relative_drift(grows, std::vector<double>(3, 2.0e-3)), 0.031, 1e-12);
-  EXPECT_THROW(max_relative_drift(std::vector<double>{}, std::vector<double>{}), std::invalid_argument);
+  EXPECT_THROW(max_relative_drift(std::vector<double>{}, std::vector<double>{}),
+               std::invalid_argument);
   // Against a reference that falls as fluid leaves the domain: 100 -> 90 with the area 100, 97,
   // 91, the drift is the area's 1 over the 90 left, relative to the initial 100.
   const std::vector<double> a{100.0, 97.0, 91.0}, v{100.0, 96.0, 90.0};

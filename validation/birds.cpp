@@ -22,8 +22,7 @@ void Studies::birds(std::size_t hemi, std::size_t flat) {
   std::map<std::string, double> peaks;
   for (std::size_t i : {hemi, flat}) {
     const Run& r = plan_.runs[i];
-    const std::string shape =
-        r.def.bodies.front().shape == "bird_flat" ? "flat" : "hemispherical";
+    const std::string shape = r.def.bodies.front().shape == "bird_flat" ? "flat" : "hemispherical";
     const std::string tol = fmt::format("within {:g}%", 100 * kBirdPlateauTolerance);
     const std::string ref = fmt::format("P_s = ½ ρ u0² = {}", pressure(r.p_ref()));
     const std::string plateau_name = fmt::format(

@@ -24,7 +24,8 @@ constexpr const char* kPlateName = "plate";  ///< the rigid plate whose force ma
 /// Bookkeeping of every run: it completes, its area, its momentum, and the energy plot.
 void Studies::bookkeeping() {
   std::string csv = fmt::format(
-      "# gannet validate: area against the fluid in the domain, 1 + (A - V)/A0, and kinetic energy of every run against (t - t0)/T\n"
+      "# gannet validate: area against the fluid in the domain, 1 + (A - V)/A0, and kinetic energy "
+      "of every run against (t - t0)/T\n"
       "# area_tolerance = {}\nrun,t_over_T,area_in_domain,ke_over_ke0\n",
       kAreaTolerance);
   for (Run& r : plan_.runs) {
@@ -47,16 +48,18 @@ void Studies::bookkeeping() {
                                          ? h.column("reference_volume")
                                          : std::vector<double>(area.size(), area[0]);
     for (std::size_t k = 0; k < t.size(); ++k)
-      csv += fmt::format("{},{},{},{}\n", r.name, (t[k] - t0) / T, 1.0 + (area[k] - held[k]) / area[0],
-                         ke[0] != 0.0 ? ke[k] / ke[0] : std::numeric_limits<double>::quiet_NaN());
+      csv +=
+          fmt::format("{},{},{},{}\n", r.name, (t[k] - t0) / T, 1.0 + (area[k] - held[k]) / area[0],
+                      ke[0] != 0.0 ? ke[k] / ke[0] : std::numeric_limits<double>::quiet_NaN());
     const double drift = max_relative_drift(area, held);
     const double left = 1.0 - held.back() / area[0];  // the fluid that left the domain box
-    res_.checks.push_back(checked("bookkeeping", fmt::format("area drift, {}", r.name),
-                                  fmt::format("initial area {:.6g} mm²", area[0] * 1e6),
-                                  signed_percent(drift) + " (largest)" +
-                                      (left > 1e-9 ? fmt::format("; {:.2f}% of the fluid left the domain box", 100 * left) : ""),
-                                  fmt::format("within {:g}%", 100 * kAreaTolerance),
-                                  std::abs(drift) <= kAreaTolerance));
+    res_.checks.push_back(checked(
+        "bookkeeping", fmt::format("area drift, {}", r.name),
+        fmt::format("initial area {:.6g} mm²", area[0] * 1e6),
+        signed_percent(drift) + " (largest)" +
+            (left > 1e-9 ? fmt::format("; {:.2f}% of the fluid left the domain box", 100 * left)
+                         : ""),
+        fmt::format("within {:g}%", 100 * kAreaTolerance), std::abs(drift) <= kAreaTolerance));
     if (r.u0 > 0.0) momentum(r);  // the gate's water starts at rest: no momentum to balance
   }
   write("bookkeeping.csv", csv);
@@ -93,8 +96,8 @@ void Studies::momentum(const Run& r) {
                                    fmt::format("{:.4f} (to t − t0 = {:.3g} T)", impulse / p0,
                                                (t.back() - r.t0.value_or(0.0)) / r.duration())));
     // The fluid's momentum along the motion at the end, N s/m, with the solver's lumped masses.
-    const double left =
-        h.column("momentum_x").back() * r.direction.x + h.column("momentum_y").back() * r.direction.y;
+    const double left = h.column("momentum_x").back() * r.direction.x +
+                        h.column("momentum_y").back() * r.direction.y;
     const double balance = (impulse + left) / p0;
     res_.checks.push_back(checked("bookkeeping", balance_name, ref_text,
                                   fmt::format("{} (impulse {:.4f} + fluid's at the end {:.4f})",

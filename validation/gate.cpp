@@ -86,8 +86,7 @@ void Studies::gate(std::size_t index) {
     const std::vector<double> ux = offset_from_first(h.column(kGateTipX));
     const std::vector<double> uy = offset_from_first(h.column(kGateTipY));
     for (std::size_t k = 0; k < t.size(); ++k)
-      csv +=
-          fmt::format("gannet_x,{},{}\ngannet_y,{},{}\n", t[k], 1e3 * ux[k], t[k], 1e3 * uy[k]);
+      csv += fmt::format("gannet_x,{},{}\ngannet_y,{},{}\n", t[k], 1e3 * ux[k], t[k], 1e3 * uy[k]);
     write("gate.csv", csv);
     const Peak gx = find_peak(t, ux), gy = find_peak(t, uy);
     const double rx = gx.value / ex.value, ry = gy.value / ey.value;

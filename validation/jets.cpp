@@ -39,9 +39,8 @@ void Studies::speed(const std::vector<std::size_t>& runs) {
     try {
       const double plateau = mean_ratio(r, kPlateauFrom, kPlateauTo);
       const double ps = mean_ratio(r, 0.0, 1.0);
-      res_.checks.push_back(checked("speed", plateau_name, ref,
-                                    ratio_text(plateau) + " × ½ ρ u0²", plateau_tol,
-                                    std::abs(plateau - 1.0) <= kPlateauTolerance));
+      res_.checks.push_back(checked("speed", plateau_name, ref, ratio_text(plateau) + " × ½ ρ u0²",
+                                    plateau_tol, std::abs(plateau - 1.0) <= kPlateauTolerance));
       res_.checks.push_back(checked("speed", ps_name, ref, ratio_text(ps) + " × ½ ρ u0²", ps_tol,
                                     std::abs(ps - 1.0) <= kStagnationTolerance));
       csv += fmt::format("{},{},{},{},{},{}\n", r.u0, r.p_ref(), plateau * r.p_ref(),
@@ -56,10 +55,9 @@ void Studies::speed(const std::vector<std::size_t>& runs) {
       {{"speed",
         "speed.png",
         {"speed.csv"},
-        fmt::format(
-            "The jet's plateau and p_S over ½ ρ u0² against u0 (h = L/{}, dt = h/(3 u0)), "
-            "with the ±{:g}% and ±{:g}% bands.",
-            kSpacing, 100 * kPlateauTolerance, 100 * kStagnationTolerance),
+        fmt::format("The jet's plateau and p_S over ½ ρ u0² against u0 (h = L/{}, dt = h/(3 u0)), "
+                    "with the ±{:g}% and ±{:g}% bands.",
+                    kSpacing, 100 * kPlateauTolerance, 100 * kStagnationTolerance),
         {}},
        "speed.py"});
 }
@@ -150,14 +148,13 @@ void Studies::convergence(const std::vector<std::size_t>& runs, const std::vecto
                                      ratio_text(mean_ratio(r, 0.0, 1.0)) + " × ½ ρ u0²"));
       if (previous) {
         const Table& ph = *previous->history;
-        const double d = rms_difference(ph.column("t"), ph.column(kCenterColumn), *previous->t0,
-                                        t, p, *r.t0, r.duration()) /
+        const double d = rms_difference(ph.column("t"), ph.column(kCenterColumn), *previous->t0, t,
+                                        p, *r.t0, r.duration()) /
                          r.p_ref();
         diffs.push_back(d);
         const std::string pair = fmt::format("h = L/{} to L/{}", previous_n, l_over_h[k]);
-        res_.checks.push_back(
-            reported("convergence", "L2 difference, " + pair, "0 when converged",
-                     fmt::format("{:.4f} × ½ ρ u0² (RMS over [t0, t0 + T])", d)));
+        res_.checks.push_back(reported("convergence", "L2 difference, " + pair, "0 when converged",
+                                       fmt::format("{:.4f} × ½ ρ u0² (RMS over [t0, t0 + T])", d)));
         // The same without the impact peak, whose one-step spike dominates the RMS above.
         const double skip = kImpactSkip * r.duration();
         const double late =
@@ -220,11 +217,12 @@ Studies::WallProfile Studies::wall_profile(const Run& r, std::string header) con
     if (k == t.size()) continue;
     const fs::path file = r.dir / "profiles" / postproc::profile_file_name(kWallProbe, requested);
     if (!fs::exists(file)) continue;
-    if (std::abs(t[k] - target) < best_gap) best_gap = std::abs(t[k] - target), w.t = t[k], best = file;
+    if (std::abs(t[k] - target) < best_gap)
+      best_gap = std::abs(t[k] - target), w.t = t[k], best = file;
   }
   if (best.empty())
-    throw std::runtime_error(fmt::format("no profile of probe '{}' in {}", kWallProbe,
-                                         (r.dir / "profiles").string()));
+    throw std::runtime_error(
+        fmt::format("no profile of probe '{}' in {}", kWallProbe, (r.dir / "profiles").string()));
   const Table prof = read_table(best);
   const auto& x = prof.column("x");
   const auto& p = prof.column("p");
@@ -242,7 +240,8 @@ Studies::WallProfile Studies::wall_profile(const Run& r, std::string header) con
 /// slides along the plate, so the run compared with it is the jet with free slip (`slip`).
 /// The case's own no-slip run is reported beside it: at Re = 2e5 its boundary layer is far
 /// thinner than h, and no slip puts it in the first triangles, whose spurious divergence makes
-/// node-to-node wall-pressure noise of order rho u0 h/dt that does not fall with h (docs/validation.md).
+/// node-to-node wall-pressure noise of order rho u0 h/dt that does not fall with h
+/// (docs/validation.md).
 void Studies::profile(std::size_t slip, std::size_t no_slip) {
   const std::string name = fmt::format("pressure profile at T/2, |x| < {:g} L", kProfileRange);
   const std::string ref = "exact steady planar jet (planar_jet_pressure_profile.csv)";
@@ -276,9 +275,9 @@ void Studies::profile(std::size_t slip, std::size_t no_slip) {
                             Jet{no_slip, "profile_no_slip.csv", "no slip", false}}) {
     const Run& r = plan_.runs[series.run];
     const std::string label = fmt::format("{}, {}", name, series.wall);
-    std::string header = fmt::format(
-        "# gannet validate: the pressure along the plate at t0 + T/2, {}, {}\n",
-        speed_text(r.u0), series.wall);
+    std::string header =
+        fmt::format("# gannet validate: the pressure along the plate at t0 + T/2, {}, {}\n",
+                    speed_text(r.u0), series.wall);
     header += fmt::format("# x_range = {}\n# tolerance = {}\n", kProfileRange, kProfileTolerance);
     auto missing = [&](const std::string& why) {
       write(series.file, header + "x_over_L,p_over_p0\n");
@@ -297,9 +296,9 @@ void Studies::profile(std::size_t slip, std::size_t no_slip) {
       const std::string value = fmt::format(
           "{:.4f} p0 at x = {:+.3f} L ({} nodes; profile at t − t0 = {:.4g} ms, T/2 = {:.4g} ms)",
           d->value, d->at, d->samples, 1e3 * (w.t - *r.t0), 0.5e3 * r.duration());
-      res_.checks.push_back(series.check
-                                ? checked("profile", label, ref, value, tol, d->value <= kProfileTolerance)
-                                : reported("profile", label, ref, value));
+      res_.checks.push_back(
+          series.check ? checked("profile", label, ref, value, tol, d->value <= kProfileTolerance)
+                       : reported("profile", label, ref, value));
     } catch (const std::exception& e) {
       missing(e.what());
     }

@@ -50,7 +50,8 @@ void check_window(std::span<const double> t, double a, double b, const char* wha
 }
 
 /// One CSV field as a number; throws std::runtime_error naming the source, line and column.
-double parse_number(const std::string& f, const std::string& source, int line, std::string_view column) {
+double parse_number(const std::string& f, const std::string& source, int line,
+                    std::string_view column) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(f.c_str(), &end);
@@ -149,7 +150,8 @@ double integrate(std::span<const double> t, std::span<const double> y, double a,
 
 double step_integral(std::span<const double> t, std::span<const double> y) {
   if (t.size() != y.size())
-    throw std::invalid_argument(fmt::format("step_integral: {} times but {} values", t.size(), y.size()));
+    throw std::invalid_argument(
+        fmt::format("step_integral: {} times but {} values", t.size(), y.size()));
   double sum = 0.0;
   for (std::size_t i = 1; i < t.size(); ++i) sum += y[i] * (t[i] - t[i - 1]);
   return sum;
@@ -182,7 +184,8 @@ double rms_difference(std::span<const double> ta, std::span<const double> ya, do
 
 double max_relative_drift(std::span<const double> y, std::span<const double> reference) {
   if (y.empty() || y[0] == 0.0 || y.size() != reference.size())
-    throw std::invalid_argument("max_relative_drift: needs a non-zero first value and a reference of the same size");
+    throw std::invalid_argument(
+        "max_relative_drift: needs a non-zero first value and a reference of the same size");
   double worst = 0.0;
   for (std::size_t k = 0; k < y.size(); ++k)
     if (std::abs(y[k] - reference[k]) > std::abs(worst)) worst = y[k] - reference[k];

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
-#include "validation/runner.hpp"
 #include "common/error.hpp"
+#include "validation/runner.hpp"
 
 namespace gannet::validation {
 

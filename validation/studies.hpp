@@ -27,8 +27,8 @@ constexpr int kSpacing = 20;                            ///< L/h of the speed an
 constexpr double kConvergenceSpeed = 10.0;              ///< m/s
 constexpr double kProfileSpeed = 10.0;                  ///< m/s
 constexpr double kPlateauFrom = 0.3, kPlateauTo = 0.7;  ///< the plateau window, multiples of T
-constexpr double kPlateauTolerance = 0.03;              ///< docs/validation.md: within 3% of ½ rho u0²
-constexpr double kStagnationTolerance = 0.10;           ///< docs/validation.md: p_S within 10%
+constexpr double kPlateauTolerance = 0.03;      ///< docs/validation.md: within 3% of ½ rho u0²
+constexpr double kStagnationTolerance = 0.10;   ///< docs/validation.md: p_S within 10%
 constexpr double kSimilarityTolerance = 0.03;   ///< largest plateau difference, of ½ rho u0²
 constexpr double kProfileRange = 1.5;           ///< |x| < 1.5 L
 constexpr double kProfileTolerance = 0.10;      ///< of p0 = ½ rho u0²

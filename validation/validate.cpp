@@ -62,12 +62,14 @@ std::vector<std::string> notes(bool quick) {
       "the jet checked against it has free slip; the case's no-slip jet is reported beside "
       "it: its boundary layer (about 0.07 mm at Re = 2·10⁵) is far thinner than h, and no slip "
       "puts it in the first triangles, which makes node-to-node wall-pressure noise that does "
-      "not fall with h (docs/validation.md). Tolerance 0.1 p0: the reference is steady and inviscid, "
+      "not fall with h (docs/validation.md). Tolerance 0.1 p0: the reference is steady and "
+      "inviscid, "
       "while at T/2 the run's centre pressure still carries about 5% of impact transient "
       "(docs/validation.md), and the wall pressure is a nodal value at h = L/20 on a profile "
       "whose slope reaches 0.85 p0 per L, about 0.04 p0 per spacing.",
       "**Area drift**: the largest |A(t) − V(t)|/A(0) over the whole run, within 1% "
-      "(docs/validation.md), where A is the history's `area` and V its `reference_volume`: the fluid "
+      "(docs/validation.md), where A is the history's `area` and V its `reference_volume`: the "
+      "fluid "
       "the particles stand for, which is A(0) exactly until fluid leaves the domain box (only "
       "the dam break's does, off the end of its floor; the report says how much).",
       "**Momentum**: the plate impulse is Σ F_n·d dt_n over the steps (F_n the plate's force "

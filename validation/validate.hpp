@@ -18,12 +18,12 @@ std::vector<std::string> select_studies(const std::vector<std::string>& names, b
 
 /// What `gannet validate` is asked to do.
 struct ValidateOptions {
-  std::vector<std::string> studies;              ///< empty: every study (see select_studies)
-  bool quick = false;                            ///< the reduced set for CI
+  std::vector<std::string> studies;                  ///< empty: every study (see select_studies)
+  bool quick = false;                                ///< the reduced set for CI
   std::filesystem::path out_dir = "validation_out";  ///< created if needed; must be writable
-  unsigned jobs = 0;                             ///< parallel runs, >= 1; 0: the number of cores
-  std::string program = "/proc/self/exe";        ///< the gannet executable the runs use
-  std::string command;                           ///< the command line, for the report
+  unsigned jobs = 0;                       ///< parallel runs, >= 1; 0: the number of cores
+  std::string program = "/proc/self/exe";  ///< the gannet executable the runs use
+  std::string command;                     ///< the command line, for the report
 };
 
 /// Runs the studies and writes out_dir/report.md, the CSVs and the PNGs. Returns kExitSuccess
