@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 #include <vector>
 
 #include "fluid/fluid_solver.hpp"
@@ -12,6 +13,11 @@
 namespace gannet::fluid::fixtures {
 
 inline constexpr double kRho = 1000.0;  // kg/m^3
+
+/// The sum of the values, in order.
+inline double total(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0);
+}
 
 /// A polyline of wall nodes through the given corners, nodes at most `h` apart.
 inline WallNodes polyline(const std::vector<std::array<double, 2>>& corners, double h) {

@@ -14,10 +14,6 @@ using namespace gannet::fluid::fixtures;
 
 namespace {
 
-double total(const std::vector<double>& v) {
-  return std::accumulate(v.begin(), v.end(), 0.0);
-}
-
 double max_speed(const Particles& P) {
   double u = 0.0;
   for (std::size_t i = 0; i < P.size(); ++i) u = std::max(u, std::hypot(P.vx[i], P.vy[i]));

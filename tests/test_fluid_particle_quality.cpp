@@ -19,10 +19,6 @@ namespace {
 
 constexpr double kH = 0.001;  // m
 
-double total(const std::vector<double>& v) {
-  return std::accumulate(v.begin(), v.end(), 0.0);
-}
-
 Mesh mesh_of(const Particles& P, const WallNodes& w = WallNodes{}) {
   return build_mesh(P.x, P.y, w.x, w.y, w.segments, MeshParams{kH, 1.2, 0.4});
 }

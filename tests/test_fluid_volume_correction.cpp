@@ -17,10 +17,6 @@ namespace {
 
 constexpr double kH = 0.001;  // m
 
-double total(const std::vector<double>& v) {
-  return std::accumulate(v.begin(), v.end(), 0.0);
-}
-
 Mesh mesh_of(const Particles& P) {
   return build_mesh(P.x, P.y, {}, {}, {}, MeshParams{kH, 1.2, 0.4});
 }
