@@ -105,6 +105,58 @@ class DomainLocator {
   std::vector<int> start_, items_;
 };
 
+/// Four co-circular points (a lattice's cell) have two Delaunay triangulations, and CGAL picks
+/// one by the points' order: the same diagonal in every cell, so a mirror-symmetric set of
+/// particles gets a mesh that leans one way. Each edge whose quadrilateral is co-circular to
+/// round-off is set to the diagonal that mirrors about the points' mean x: rising to the right
+/// of it, falling to the left. A mirror-symmetric set then has a mirror-symmetric mesh; any
+/// other set gets one of its equally valid Delaunay meshes.
+void break_ties_by_mirror(Delaunay& dt, const std::vector<std::pair<Point, int>>& points) {
+  if (points.size() < 4) return;
+  double mean = 0.0;
+  for (const auto& p : points) mean += p.first.x();
+  mean /= static_cast<double>(points.size());
+  struct Tie {
+    Delaunay::Vertex_handle b, c;  // the edge's ends
+  };
+  std::vector<Tie> ties;
+  for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {
+    const Delaunay::Face_handle f = e->first, g = f->neighbor(e->second);
+    if (dt.is_infinite(f) || dt.is_infinite(g)) continue;
+    const Point a = f->vertex(e->second)->point();
+    const Point b = f->vertex(Delaunay::cw(e->second))->point();
+    const Point c = f->vertex(Delaunay::ccw(e->second))->point();
+    const Point d = g->vertex(g->index(f))->point();
+    // The in-circle determinant of d against (a, b, c), relative to its scale.
+    const double adx = a.x() - d.x(), ady = a.y() - d.y(), bdx = b.x() - d.x(), bdy = b.y() - d.y(),
+                 cdx = c.x() - d.x(), cdy = c.y() - d.y();
+    const double ad = adx * adx + ady * ady, bd = bdx * bdx + bdy * bdy, cd = cdx * cdx + cdy * cdy;
+    const double det =
+        adx * (bdy * cd - bd * cdy) - ady * (bdx * cd - bd * cdx) + ad * (bdx * cdy - bdy * cdx);
+    const double scale = std::max({ad, bd, cd}) * std::max({ad, bd, cd});
+    if (!(std::abs(det) <= 1e-10 * scale)) continue;
+    const double side = 0.25 * (a.x() + b.x() + c.x() + d.x()) - mean;
+    if (side == 0.0) continue;  // a cell on the axis has no mirror image: keep CGAL's choice
+    const double slope = (c.x() - b.x()) * (c.y() - b.y());  // > 0: the edge rises to the right
+    const double other = (d.x() - a.x()) * (d.y() - a.y());
+    const bool wanted = side > 0.0 ? slope > 0.0 : slope < 0.0;
+    const bool other_wanted = side > 0.0 ? other > 0.0 : other < 0.0;
+    if (!wanted && other_wanted)
+      ties.push_back({f->vertex(Delaunay::cw(e->second)), f->vertex(Delaunay::ccw(e->second))});
+  }
+  for (const Tie& t : ties) {
+    Delaunay::Face_handle f;
+    int i = 0;
+    if (!dt.is_edge(t.b, t.c, f, i)) continue;
+    const Delaunay::Face_handle g = f->neighbor(i);
+    if (dt.is_infinite(f) || dt.is_infinite(g)) continue;
+    // Flip only a convex quadrilateral: its other two corners on opposite sides of the edge.
+    const Point a = f->vertex(i)->point(), d = g->vertex(g->index(f))->point();
+    if (CGAL::orientation(a, d, t.b->point()) == CGAL::orientation(a, d, t.c->point())) continue;
+    dt.flip(f, i);
+  }
+}
+
 }  // namespace
 
 Domain domain_of(const Mesh& mesh, const std::vector<double>& px, const std::vector<double>& py,
@@ -143,6 +195,7 @@ Mesh build_mesh(const std::vector<double>& px, const std::vector<double>& py,
     points.emplace_back(Point(wx[i], wy[i]), static_cast<int>(np + i));
   Delaunay dt;
   dt.insert(points.begin(), points.end());  // range insertion: spatial sort, then hinted inserts
+  break_ties_by_mirror(dt, points);
 
   const WallAdjacency adjacency(nw, segments);
   const double max_radius = params.alpha * params.h;

@@ -9,7 +9,8 @@
 namespace gannet::fluid {
 
 // Marks for removal each particle of a fluid-wall triangle that is closer than `clearance` to a
-// wall segment next to that triangle's wall nodes, or behind it. Returns how many.
+// wall segment next to that triangle's wall nodes, or behind it, or to one of those wall nodes
+// (above a convex corner no segment is nearest). Returns how many.
 int remove_at_wall(const Particles& P, const Mesh& mesh, const WallNodes& w, double clearance,
                    std::vector<char>& keep) {
   const std::size_t np = P.size();
@@ -19,6 +20,12 @@ int remove_at_wall(const Particles& P, const Mesh& mesh, const WallNodes& w, dou
     for (int wn : t) {
       if (!mesh.is_wall(wn)) continue;
       const int j = wn - static_cast<int>(np);
+      const Vec2 node{w.x[j], w.y[j]};
+      for (int i : t)
+        if (!mesh.is_wall(i) && keep[i] && norm(Vec2{P.x[i], P.y[i]} - node) < clearance) {
+          keep[i] = 0;
+          ++count;
+        }
       for (int k = adjacency.start[j]; k < adjacency.start[j + 1]; ++k) {
         const auto [a, b] = w.segments[adjacency.segment[k]];
         const Vec2 A{w.x[a], w.y[a]}, B{w.x[b], w.y[b]};
@@ -75,23 +82,62 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
       }
     for (std::size_t i = 0; i < np; ++i) P.volume[i] += weight[i];
   }
+  // Particles closer than gamma h, joined into clusters through the pairs (of a mesh edge)
+  // they form. Each cluster becomes one particle that carries the cluster's volume and its
+  // momentum (its velocity the volume-weighted mean), at the volume-weighted centroid of its
+  // free-surface particles if it has any, so that the surface stays put, else of all of them.
+  // Geometry alone decides, never the particles' order, so a mirror-symmetric fluid stays so.
+  std::vector<int> cluster(np);
+  for (std::size_t i = 0; i < np; ++i) cluster[i] = static_cast<int>(i);
+  auto root = [&](int i) {
+    while (cluster[i] != i) i = cluster[i] = cluster[cluster[i]];
+    return i;
+  };
+  bool any_pair = false;
+  std::vector<char> merged(np, 0);  // a member of a cluster: no particle is added next to it
   for (const auto& t : mesh.triangles)
     for (int e = 0; e < 3; ++e) {
       const int a = t[e], b = t[(e + 1) % 3];
       if (mesh.is_wall(a) || mesh.is_wall(b) || !keep[a] || !keep[b]) continue;
       if (std::hypot(P.x[a] - P.x[b], P.y[a] - P.y[b]) >= min_distance) continue;
-      int victim = std::max(a, b);
-      if (mesh.free_surface[a] != mesh.free_surface[b]) {
-        victim = mesh.free_surface[a] ? b : a;
-      } else if (mesh.free_surface[a]) {
-        const int kept = a + b - victim;
-        P.x[kept] = 0.5 * (P.x[a] + P.x[b]), P.y[kept] = 0.5 * (P.y[a] + P.y[b]);
-        P.vx[kept] = 0.5 * (P.vx[a] + P.vx[b]), P.vy[kept] = 0.5 * (P.vy[a] + P.vy[b]);
-      }
-      keep[victim] = 0;
-      P.volume[a + b - victim] += P.volume[victim];
-      ++removed;
+      const int ra = root(a), rb = root(b);
+      if (ra != rb) cluster[std::max(ra, rb)] = std::min(ra, rb), any_pair = true;
     }
+  if (any_pair) {
+    struct Sum {
+      double volume = 0.0, weight = 0.0, surface_weight = 0.0;
+      Vec2 at, surface_at, velocity;
+      double p = 0.0;
+      int members = 0;
+    };
+    std::vector<Sum> sums(np);
+    for (std::size_t i = 0; i < np; ++i) {
+      if (!keep[i]) continue;
+      Sum& c = sums[static_cast<std::size_t>(root(static_cast<int>(i)))];
+      const double v = std::max(P.volume[i], 0.0), w = v > 0.0 ? v : 1e-300;
+      const Vec2 x{P.x[i], P.y[i]};
+      c.volume += P.volume[i], c.weight += w, ++c.members;
+      c.at = c.at + w * x, c.velocity = c.velocity + w * Vec2{P.vx[i], P.vy[i]}, c.p += w * P.p[i];
+      if (mesh.free_surface[i]) c.surface_weight += w, c.surface_at = c.surface_at + w * x;
+    }
+    for (std::size_t i = 0; i < np; ++i) {
+      if (!keep[i]) continue;
+      const int r = root(static_cast<int>(i));
+      const Sum& c = sums[static_cast<std::size_t>(r)];
+      if (c.members < 2) continue;
+      merged[i] = 1;
+      if (r != static_cast<int>(i)) {
+        keep[i] = 0;
+        ++removed;
+        continue;
+      }
+      const Vec2 at = c.surface_weight > 0.0 ? (1.0 / c.surface_weight) * c.surface_at
+                                             : (1.0 / c.weight) * c.at;
+      P.x[i] = at.x, P.y[i] = at.y;
+      P.vx[i] = c.velocity.x / c.weight, P.vy[i] = c.velocity.y / c.weight, P.p[i] = c.p / c.weight;
+      P.volume[i] = c.volume;
+    }
+  }
 
   // A new particle takes the mean velocity and pressure of the particles around it. Wall nodes
   // give its position but not its velocity: the boundary layer is far thinner than h, so the
@@ -103,7 +149,16 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
   const std::vector<double> owned = owned_volumes(mesh, P.x, P.y, w.x, w.y);
   // The new particle takes from each particle of its triangle t what that particle's share of
   // t loses when t is split at the new node (at t's centroid, or on its edge `split`), scaled by
-  // the particle's reference volume over its share.
+  // the particle's reference volume over its share. Every demand is made on the volumes as they
+  // are before any particle is added, and a particle asked for more than it holds gives each
+  // its part of what it holds: the result does not depend on the order of the additions.
+  const std::vector<double> volume0 = P.volume;
+  std::vector<double> demand(np, 0.0);
+  struct Take {
+    std::array<int, 3> from{-1, -1, -1};  // the particles it takes from
+    std::array<double, 3> give{};         // what it asks of each, m^2
+  };
+  std::vector<Take> takes;  // one per added particle
   auto take_volume = [&](const std::array<int, 3>& t, Vec2 at, int split) {
     auto particle = [&](int n) { return mesh.is_wall(n) ? 0 : 1; };
     const double before = particle_share(mesh, t, position(t[0]), position(t[1]), position(t[2]));
@@ -116,16 +171,15 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
           signed_area(p0.x, p0.y, p1.x, p1.y, at.x, at.y) / (particle(n0) + particle(n1) + 1);
       after[e] += sub, after[(e + 1) % 3] += sub;
     }
-    double taken = 0.0;
+    Take take;
     for (int q = 0; q < 3; ++q) {
       const int n = t[q];
       if (mesh.is_wall(n) || owned[n] <= 0.0) continue;
-      const double give =
-          std::clamp((before - after[q]) * P.volume[n] / owned[n], 0.0, P.volume[n]);
-      P.volume[n] -= give;
-      taken += give;
+      take.from[q] = n;
+      take.give[q] = std::clamp((before - after[q]) * volume0[n] / owned[n], 0.0, volume0[n]);
+      demand[n] += take.give[q];
     }
-    return taken;
+    takes.push_back(take);
   };
   auto add_mean = [&](const std::array<int, 3>& t, int split) {
     const int count = split < 0 ? 3 : 2;
@@ -137,18 +191,18 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
         x += w.x[n - np], y += w.y[n - np];
         continue;
       }
-      if (!keep[n]) return;
+      if (!keep[n] || merged[n]) return;
       x += P.x[n], y += P.y[n], vx += P.vx[n], vy += P.vy[n], p += P.p[n];
       ++particles;
     }
     // An edge between two wall nodes that is not a wall segment (it cuts across a narrow part
     // of a solid, as near a leading edge's tail) has no fluid to take from: never fill it.
     if (particles == 0) return;
-    for (int n : t)  // its volume comes from every particle of t: none may be leaving
-      if (!mesh.is_wall(n) && !keep[n]) return;
+    for (int n : t)  // its volume comes from every particle of t: none may be leaving or merged
+      if (!mesh.is_wall(n) && (!keep[n] || merged[n])) return;
     const Vec2 at{x / count, y / count};
-    added.push_back(at.x, at.y, vx / particles, vy / particles, p / particles,
-                    take_volume(t, at, split));
+    added.push_back(at.x, at.y, vx / particles, vy / particles, p / particles, 0.0);
+    take_volume(t, at, split);
     for (int n : t)
       if (!mesh.is_wall(n)) added.dilatation.back() = P.dilatation[n];
   };
@@ -179,6 +233,14 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
     if (norm(position(e[1]) - position(e[0])) > max_edge && edge_owner[k].first >= 0)
       add_mean(mesh.triangles[edge_owner[k].first], edge_owner[k].second);
   }
+  for (std::size_t k = 0; k < takes.size(); ++k)
+    for (int q = 0; q < 3; ++q) {
+      const int n = takes[k].from[q];
+      if (n < 0) continue;
+      const double share = demand[n] > volume0[n] ? volume0[n] / demand[n] : 1.0;
+      added.volume[k] += share * takes[k].give[q];
+    }
+  for (std::size_t n = 0; n < np; ++n) P.volume[n] = volume0[n] - std::min(demand[n], volume0[n]);
   if (removed > 0) P.compact(keep);
   for (std::size_t i = 0; i < added.size(); ++i) {
     P.push_back(added.x[i], added.y[i], added.vx[i], added.vy[i], added.p[i], added.volume[i]);

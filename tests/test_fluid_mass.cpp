@@ -131,7 +131,7 @@ TEST(FluidMass, PartsOfASplitShareTheVolumeByArea) {
   fluid.initialize(WallNodes{});
   const double volume0 = total(fluid.particles().volume);
   int step = 0;
-  for (; step < 60 && fluid.mesh().fragment_count < 2; ++step) fluid.step(dt, WallNodes{});
+  for (; step < 100 && fluid.mesh().fragment_count < 2; ++step) fluid.step(dt, WallNodes{});
   ASSERT_EQ(fluid.mesh().fragment_count, 2) << "no split after " << step << " steps";
   const Particles& Q = fluid.particles();
   const Mesh& mesh = fluid.mesh();

@@ -2,7 +2,9 @@
 // step").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "fluid/mesh.hpp"
 
@@ -28,6 +30,30 @@ double mesh_area(const Mesh& m, const Points& p) {
 const MeshParams kParams{0.01, 1.2, 0.6};
 
 }  // namespace
+
+// A lattice's cells are co-circular, and either diagonal is Delaunay. The mesh of a lattice
+// symmetric about x = 0 is its own mirror image: every triangle's mirror image is a triangle
+// (its corners matched to 1e-3 h), so the diagonals rise to the right of the axis and fall to its
+// left.
+TEST(AlphaShape, AMirrorSymmetricLatticeHasAMirrorSymmetricMesh) {
+  const double h = kParams.h;
+  Points p;
+  p.lattice(21, 9, h, -10.0 * h);
+  const Mesh m = build_mesh(p.x, p.y, {}, {}, {}, kParams);
+  auto key = [&](const std::array<int, 3>& t, double sign) {
+    std::array<std::pair<long, long>, 3> k;
+    for (int i = 0; i < 3; ++i)
+      k[i] = {std::lround(sign * p.x[t[i]] / h * 1e3), std::lround(p.y[t[i]] / h * 1e3)};
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::set<std::array<std::pair<long, long>, 3>> triangles;
+  for (const auto& t : m.triangles) triangles.insert(key(t, 1.0));
+  int mirrored = 0;
+  for (const auto& t : m.triangles) mirrored += triangles.count(key(t, -1.0)) > 0;
+  EXPECT_EQ(mirrored, static_cast<int>(m.triangles.size()));
+  EXPECT_EQ(m.triangles.size(), 2u * 20u * 8u);
+}
 
 // A square lattice of n x n particles at spacing h: every lattice cell gives two triangles
 // (circumradius h/sqrt(2) < 1.2 h), the area is exactly (n-1)^2 h^2, and the free surface is

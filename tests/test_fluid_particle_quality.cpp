@@ -68,10 +68,10 @@ TEST(FluidParticleQuality, CloseInteriorParticleGoesTheSurfaceOneStays) {
   EXPECT_NEAR(total(P.volume), volume, 1e-12 * volume);  // round-off of the sum's order
 }
 
-// Two free-surface particles closer than gamma h merge at their midpoint with their mean
-// velocity, so the surface stays put. Reference: the midpoint and the mean, to 1e-15 m and
-// 1e-15 m/s (one halving); the volume is the sum of both.
-TEST(FluidParticleQuality, CloseSurfaceParticlesMergeAtTheMidpoint) {
+// Two free-surface particles closer than gamma h merge into one at their volume-weighted
+// centroid, with their volume-weighted velocity: the pair's volume, first moment and momentum
+// are kept. Reference: those weighted means, to 1e-15 m and 1e-14 m/s (round-off).
+TEST(FluidParticleQuality, CloseSurfaceParticlesMergeKeepingVolumeAndMomentum) {
   Particles P = block(6, 6, kH, 0.0, 0.0);
   const int a = find(P, kH, 0.0), b = find(P, 2 * kH, 0.0);
   P.x[b] = 1.4 * kH;
@@ -79,16 +79,38 @@ TEST(FluidParticleQuality, CloseSurfaceParticlesMergeAtTheMidpoint) {
   const Mesh mesh = mesh_of(P);
   ASSERT_TRUE(mesh.free_surface[a] && mesh.free_surface[b]);
   set_shares(P, mesh);
-  const double merged = P.volume[a] + P.volume[b];
+  const double va = P.volume[a], vb = P.volume[b], merged = va + vb;
+  const double x = (va * kH + vb * 1.4 * kH) / merged;
+  const double mx = va * 1.0 + vb * 3.0, my = vb * -2.0;  // momentum over rho, m^3/s per m
   const ParticleChanges c = improve_particles(P, mesh, WallNodes{}, no_additions());
   EXPECT_EQ(c.removed, 1);
   ASSERT_EQ(P.size(), 35u);
   const int kept = std::min(a, b);  // the other is removed
-  EXPECT_NEAR(P.x[kept], 1.2 * kH, 1e-15);
+  EXPECT_NEAR(P.x[kept], x, 1e-15);
   EXPECT_NEAR(P.y[kept], 0.0, 1e-15);
-  EXPECT_NEAR(P.vx[kept], 2.0, 1e-15);
-  EXPECT_NEAR(P.vy[kept], -1.0, 1e-15);
   EXPECT_EQ(P.volume[kept], merged);
+  EXPECT_NEAR(P.volume[kept] * P.vx[kept], mx, 1e-14 * std::abs(mx));
+  EXPECT_NEAR(P.volume[kept] * P.vy[kept], my, 1e-14 * std::abs(my));
+}
+
+// A mirror-symmetric lattice stays symmetric through particle quality: the two mirror images of
+// a close pair merge into mirror images, whatever the particles' order. Reference: the
+// mirror image of every particle, to 1e-15 m.
+TEST(FluidParticleQuality, CloseMirrorPairsMergeIntoMirrorImages) {
+  Particles P = block(7, 6, kH, -3.0 * kH, 0.0);  // columns at -3h .. 3h
+  const int left = find(P, -2.0 * kH, 2.0 * kH), right = find(P, 2.0 * kH, 2.0 * kH);
+  P.x[left] = -1.45 * kH, P.x[right] = 1.45 * kH;  // each 0.45 h from its neighbour nearer the axis
+  P.vx[left] = -1.0, P.vx[right] = 1.0;
+  const Mesh mesh = mesh_of(P);
+  set_shares(P, mesh);
+  improve_particles(P, mesh, WallNodes{}, no_additions());
+  ASSERT_EQ(P.size(), 40u);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    double nearest = 1.0;
+    for (std::size_t j = 0; j < P.size(); ++j)
+      nearest = std::min(nearest, std::hypot(P.x[j] + P.x[i], P.y[j] - P.y[i]));
+    EXPECT_LT(nearest, 1e-15) << i;
+  }
 }
 
 // An element larger than (1 + omega) h^2 / 2 (an equilateral triangle of side 1.45 h, of area
@@ -157,6 +179,24 @@ TEST(FluidParticleQuality, ParticleAtTheWallIsRemovedAndItsVolumeHandedOn) {
   EXPECT_EQ(P.y, (std::vector<double>{0.9 * kH, 0.9 * kH, 0.9 * kH}));
   const std::array<double, 3> expected{2.5 * kH * kH, 3.5 * kH * kH, 4.0 * kH * kH};
   for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(P.volume[k], expected[k]) << k;
+}
+
+// Above a convex corner of a wall no segment's strip holds a particle, so a particle straight
+// above the apex of a roof-shaped wall, 0.05 h from it, is caught by its distance to the wall
+// node; one 0.5 h above is not. Exact counts.
+TEST(FluidParticleQuality, ParticleAboveAConvexCornerIsRemoved) {
+  Particles P;
+  P.push_back(0.0, 0.05 * kH, 0.0, 0.0);
+  P.push_back(0.0, 0.5 * kH, 0.0, 0.0);
+  const WallNodes walls = polyline({{-kH, -0.5 * kH}, {0.0, 0.0}, {kH, -0.5 * kH}}, 2 * kH);
+  ASSERT_EQ(walls.size(), 3u);
+  Mesh mesh;
+  mesh.particle_count = 2, mesh.wall_count = 3;
+  mesh.triangles = {{2, 3, 0}, {3, 4, 0}, {2, 0, 1}, {0, 4, 1}};
+  mesh.free_surface.assign(5, 0), mesh.in_element.assign(5, 1);
+  std::vector<char> keep(P.size(), 1);
+  EXPECT_EQ(remove_at_wall(P, mesh, walls, kWallClearance * kH, keep), 1);
+  EXPECT_EQ(keep, (std::vector<char>{0, 1}));
 }
 
 // Particles outside the domain box go, the others stay in order. Exact.
