@@ -268,30 +268,29 @@ std::vector<Vec2> Scope::points(std::string_view key, std::size_t min_count, std
   return out;
 }
 
-std::optional<std::vector<double>> Scope::try_numbers(std::string_view key) const {
-  const toml::node* n = nodes_->get(key);
+namespace {
+/// Each element of the array node n converted by `convert`, or nullopt when n is not an array
+/// or an element does not convert.
+template <class T, class Convert>
+std::optional<std::vector<T>> array_of(const toml::node* n, Convert convert) {
   const toml::array* a = n ? n->as_array() : nullptr;
   if (a == nullptr) return std::nullopt;
-  std::vector<double> out;
+  std::vector<T> out;
   for (std::size_t i = 0; i < a->size(); ++i) {
-    const std::optional<double> v = as_double(*a->get(i));
+    const std::optional<T> v = convert(a->get(i));
     if (!v) return std::nullopt;
     out.push_back(*v);
   }
   return out;
 }
+}  // namespace
+
+std::optional<std::vector<double>> Scope::try_numbers(std::string_view key) const {
+  return array_of<double>(nodes_->get(key), [](const toml::node* e) { return as_double(*e); });
+}
 
 std::optional<std::vector<Vec2>> Scope::try_points(std::string_view key) const {
-  const toml::node* n = nodes_->get(key);
-  const toml::array* a = n ? n->as_array() : nullptr;
-  if (a == nullptr) return std::nullopt;
-  std::vector<Vec2> out;
-  for (std::size_t i = 0; i < a->size(); ++i) {
-    const std::optional<Vec2> p = as_point(a->get(i));
-    if (!p) return std::nullopt;
-    out.push_back(*p);
-  }
-  return out;
+  return array_of<Vec2>(nodes_->get(key), as_point);
 }
 
 bool Scope::is_auto(std::string_view key) const {
