@@ -22,6 +22,42 @@ using structure::Outline;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// The case file's words for the values of an enum: one table, which the reader and to_toml()
+/// share, so that a new value is one new line.
+template <class E>
+using Words = std::vector<std::pair<std::string_view, E>>;
+
+const Words<fluid::WallCondition> kWallWords{{"no_slip", fluid::WallCondition::no_slip},
+                                             {"no_slip_nodal", fluid::WallCondition::no_slip_nodal},
+                                             {"free_slip", fluid::WallCondition::free_slip}};
+const Words<fluid::PspgTau> kTauWords{{"paper", fluid::PspgTau::paper},
+                                      {"tezduyar", fluid::PspgTau::tezduyar}};
+const Words<fluid::LinearSolverKind> kSolverWords{{"umfpack", fluid::LinearSolverKind::umfpack},
+                                                  {"fgmres", fluid::LinearSolverKind::fgmres}};
+
+/// The value of `key`, one of `words`, or `fallback` when it is absent.
+template <class E>
+E read_word(const Scope& s, std::string_view key, const Words<E>& words, E fallback) {
+  std::vector<std::string_view> allowed;
+  std::string fallback_word;
+  for (const auto& [word, value] : words) {
+    allowed.push_back(word);
+    if (value == fallback) fallback_word = word;
+  }
+  const std::string v = s.choice(key, fallback_word, allowed);
+  for (const auto& [word, value] : words)
+    if (word == v) return value;
+  return fallback;  // unreachable: choice() accepts only the words
+}
+
+/// The word of `value` in `words`, quoted for TOML.
+template <class E>
+std::string quoted_word(const Words<E>& words, E value) {
+  for (const auto& [word, v] : words)
+    if (v == value) return fmt::format("\"{}\"", word);
+  return "\"\"";  // unreachable: every value has its word
+}
+
 /// The tables of a case file and their keys; a [[target]] takes the keys of every registered
 /// type (each type then refuses the keys that are not its own).
 std::vector<TableSchema> schema() {
@@ -36,7 +72,7 @@ std::vector<TableSchema> schema() {
        false,
        {"density", "viscosity", "gravity", "spacing", "alpha", "omega", "gamma", "contact_distance",
         "mass_correction", "scaling_velocity", "wall_condition"}},
-      {"solver", false, {"picard_tolerance", "picard_max_iterations", "linear_solver"}},
+      {"solver", false, {"picard_tolerance", "picard_max_iterations", "linear_solver", "pspg_tau"}},
       {"time", false, {"dt", "end", "max_retries", "hold_steps"}},
       {"domain", false, {"box"}},
       {"coupling", false, {"scheme", "omega", "tolerance", "max_iterations", "reuse"}},
@@ -116,17 +152,14 @@ class Reader {
     const std::optional<double> u = s.number_or_auto("scaling_velocity", kPositive, "m/s", "10.0");
     def.scaling_velocity_auto = !u.has_value();
     f.scaling_velocity = u.value_or(0.0);
-    f.wall_condition = s.choice("wall_condition", "no_slip", {"no_slip", "free_slip"}) == "no_slip"
-                           ? fluid::WallCondition::no_slip
-                           : fluid::WallCondition::free_slip;
+    f.wall_condition = read_word(s, "wall_condition", kWallWords, fluid::WallCondition::no_slip);
   }
 
   void read_solver(const Scope& s, fluid::FluidDef& f) const {
     f.picard_tolerance = s.number("picard_tolerance", f.picard_tolerance, kUnitOpen, "", "1.0e-6");
     f.picard_max_iterations = s.integer("picard_max_iterations", f.picard_max_iterations, 1, "10");
-    f.linear_solver = s.choice("linear_solver", "fgmres", {"umfpack", "fgmres"}) == "umfpack"
-                          ? fluid::LinearSolverKind::umfpack
-                          : fluid::LinearSolverKind::fgmres;
+    f.pspg_tau = read_word(s, "pspg_tau", kTauWords, fluid::PspgTau::paper);
+    f.linear_solver = read_word(s, "linear_solver", kSolverWords, fluid::LinearSolverKind::fgmres);
   }
 
   void read_time(const Scope& s, TimeDef& t) const {
@@ -522,13 +555,13 @@ std::string to_toml(const CaseDef& def) {
          "fraction of the volume error restored per step");
   w.line("scaling_velocity",
          def.scaling_velocity_auto ? "\"auto\"" : toml_number(f.scaling_velocity), "m/s");
-  w.line("wall_condition",
-         f.wall_condition == fluid::WallCondition::no_slip ? "\"no_slip\"" : "\"free_slip\"");
+  w.line("wall_condition", quoted_word(kWallWords, f.wall_condition));
   w.table("[solver]");
   w.line("picard_tolerance", toml_number(f.picard_tolerance));
   w.line("picard_max_iterations", fmt::format("{}", f.picard_max_iterations));
-  w.line("linear_solver",
-         f.linear_solver == fluid::LinearSolverKind::umfpack ? "\"umfpack\"" : "\"fgmres\"");
+  w.line("pspg_tau", quoted_word(kTauWords, f.pspg_tau),
+         "PSPG tau: paper h_e/(2U), or tezduyar bounded by dt");
+  w.line("linear_solver", quoted_word(kSolverWords, f.linear_solver));
   auto number_or_auto = [](const std::optional<double>& v) {
     return v ? toml_number(*v) : std::string("\"auto\"");
   };

@@ -254,8 +254,10 @@ std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
   coupling.tolerance = def.coupling.tolerance;
   coupling.max_iterations = def.coupling.max_iterations;
   coupling.reuse = def.coupling.reuse;
+  fluid::FluidDef fluid = def.fluid;
+  fluid.nominal_dt = coupling.dt;  // a shorter step keeps the nominal step's rates
   return std::make_unique<coupling::Simulation>(
-      coupling, fluid::FluidSolver(def.fluid, std::move(particles)), std::move(targets));
+      coupling, fluid::FluidSolver(fluid, std::move(particles)), std::move(targets));
 }
 
 }  // namespace gannet::cases

@@ -15,6 +15,14 @@
 namespace gannet::cases {
 namespace {
 
+/// "a" or "b"; "a", "b" or "c": the allowed words of a choice, quoted, for messages.
+std::string quoted_list(const std::vector<std::string_view>& words) {
+  std::string out;
+  for (std::size_t k = 0; k < words.size(); ++k)
+    out += fmt::format("{}\"{}\"", k == 0 ? "" : k + 1 == words.size() ? " or " : ", ", words[k]);
+  return out;
+}
+
 /// A node as TOML text, for messages.
 std::string show_node(const toml::node& n) {
   std::ostringstream os;
@@ -221,7 +229,7 @@ std::string Scope::choice(std::string_view key, std::optional<std::string> fallb
   const std::optional<std::string_view> v = n->value<std::string_view>();
   if (!v || std::find(allowed.begin(), allowed.end(), *v) == allowed.end())
     fail_node(source_, n, dotted(key),
-              fmt::format("must be \"{}\", not {}", fmt::join(allowed, "\" or \""), show_node(*n)),
+              fmt::format("must be {}, not {}", quoted_list(allowed), show_node(*n)),
               fmt::format("Set e.g. {} = \"{}\"", key, allowed.front()));
   return std::string(*v);
 }

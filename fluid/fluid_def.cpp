@@ -28,6 +28,8 @@ std::string check(const FluidDef& d) {
   if (!(d.domain.lo.x < d.domain.hi.x && d.domain.lo.y < d.domain.hi.y))
     return "the domain box must have lo < hi in x and y";
   if (!std::isfinite(d.gravity.x) || !std::isfinite(d.gravity.y)) return "gravity must be finite";
+  if (!(d.nominal_dt >= 0.0) || !std::isfinite(d.nominal_dt))
+    return fmt::format("nominal_dt must be >= 0 s, not {}", d.nominal_dt);
   return {};
 }
 

@@ -9,11 +9,27 @@
 namespace gannet::fluid {
 
 /// The wall boundary condition on the fluid velocity.
-enum class WallCondition { no_slip, free_slip };
+enum class WallCondition {
+  /// The wall does not slip, and its boundary layer, far thinner than h at the Reynolds numbers
+  /// of an impact, is modelled below the mesh (Stokes' first problem): the wall nodes slide with
+  /// the fluid and the layer's shear mu u / sqrt(pi nu t) acts on them, t the time they have
+  /// been wet.
+  no_slip,
+  /// The paper's no slip: the wall nodes take the wall's velocity, which puts the boundary layer
+  /// into the first layer of elements.
+  no_slip_nodal,
+  free_slip,  ///< the wall nodes take only the wall's normal velocity, with no shear
+};
 
 /// The linear solver behind the monolithic system: UMFPACK's direct LU, or FGMRES with a block
 /// preconditioner (a CHOLMOD Schur Laplacian), which falls back to UMFPACK when it stalls.
 enum class LinearSolverKind { umfpack, fgmres };
+
+/// The PSPG parameter tau of an element of size h_e (the diameter of its area's circle).
+enum class PspgTau {
+  paper,     ///< tau = h_e / (2 U), Cerquaglia et al. 2017: it does not shrink with dt
+  tezduyar,  ///< tau = ((2/dt)^2 + (2 U/h_e)^2 + (4 nu/h_e^2)^2)^(-1/2), Tezduyar and Shakib
+};
 
 struct FluidDef {
   double density = 1000.0;    ///< rho, kg/m^3 (> 0)
@@ -35,6 +51,11 @@ struct FluidDef {
   double picard_tolerance = 1.0e-6;  ///< relative velocity increment that ends Picard
   int picard_max_iterations = 10;    ///< Picard iterations before the step is declared failed
   LinearSolverKind linear_solver = LinearSolverKind::fgmres;
+  PspgTau pspg_tau = PspgTau::paper;  ///< the form of the PSPG parameter
+  /// The nominal time step, s (> 0; 0: each step's own). A shorter step (a retry, the last
+  /// one) removes the divergence that remeshing leaves in u^n, and applies the mass correction,
+  /// at the nominal step's rate, so that its pressure does not grow as 1/dt.
+  double nominal_dt = 0.0;
   Box domain{{-1.0, -1.0}, {1.0, 1.0}};  ///< particles leaving this box are removed, m
 };
 

@@ -54,6 +54,7 @@ void FluidSolver::initialize(const WallNodes& walls) {
   state_.loads.fx.assign(walls.size(), 0.0), state_.loads.fy.assign(walls.size(), 0.0);
   state_.loads.p.assign(walls.size(), 0.0), state_.loads.wet.assign(walls.size(), 0);
   state_.wall_slip.assign(walls.size(), 0.0);
+  state_.wall_wet_time.assign(walls.size(), 0.0);
 }
 
 FluidSolver::~FluidSolver() = default;
@@ -86,7 +87,9 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   // The unknowns and the system's pattern, once per remesh.
   clock = Clock::now();
   const std::size_t np = P.size(), nw = walls.size(), nn = np + nw;
-  const bool slip = def_.wall_condition == WallCondition::free_slip;
+  // The wall nodes slide under free slip and under the modelled no slip, whose boundary layer's
+  // shear then acts on them.
+  const bool slip = def_.wall_condition != WallCondition::no_slip_nodal;
   const std::vector<Vec2> tangents =
       slip ? wall_tangents(walls) : std::vector<Vec2>{};  // at t^{n+1}
   const DofMap dofs = number_dofs(mesh, np, walls, tangents);
@@ -103,9 +106,17 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   if (slip)
     add_departure_slip(fields, it.ux, it.uy, P, mesh, old_walls, next.loads, next.wall_slip,
                        tangents, dt);
-  const ElementParams element_params{def_.density,   def_.viscosity,        def_.gravity.x,
-                                     def_.gravity.y, def_.scaling_velocity, dt};
+  // A step shorter than the nominal one removes the remeshing's divergence, and applies the
+  // mass correction, at the nominal rate.
+  const double removed = def_.nominal_dt > 0.0 ? std::min(1.0, dt / def_.nominal_dt) : 1.0;
+  const ElementParams element_params{
+      def_.density, def_.viscosity, def_.gravity.x, def_.gravity.y, def_.scaling_velocity,
+      dt,           def_.pspg_tau,  removed};
   make_first_guess_valid(fields, mesh, P, it, old_walls, walls, dt);
+  const WallFriction friction =
+      def_.wall_condition == WallCondition::no_slip
+          ? boundary_layer_friction(mesh, walls, tangents, next.wall_wet_time, def_, dt)
+          : WallFriction{};
   Eigen::VectorXd sol = dofs.to_vector(it.ux, it.uy, p_start);
 
   const double velocity_floor = 1e-6 * def_.scaling_velocity * std::sqrt(static_cast<double>(nn));
@@ -113,7 +124,8 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     clock = Clock::now();
     if (k > 0) pull_back_inverted(fields, mesh, P, it, old_walls, walls, dt);
     set_midpoint_configuration(fields, P, it, old_walls, walls, dt);
-    system.assemble(mesh, dofs, fields, element_params, volume_change, k, schur && k == 0);
+    system.assemble(mesh, dofs, fields, element_params, volume_change, k, schur && k == 0,
+                    friction.k.empty() ? nullptr : &friction);
     stats.seconds_assemble += seconds_since(clock);
 
     clock = Clock::now();
@@ -132,6 +144,8 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   compute_loads(mesh, fields, element_params, it.ux, it.uy, it.pr, def_.picard_max_iterations,
                 next.loads);
   if (slip) next.wall_slip = end_slip(walls, tangents, next.loads.wet, it.ux, it.uy, np);
+  for (std::size_t j = 0; j < nw; ++j)
+    next.wall_wet_time[j] = next.loads.wet[j] ? next.wall_wet_time[j] + dt : 0.0;
   next.x_before = P.x, next.y_before = P.y;
   move_particles(P, mesh, it.ux, it.uy, it.pr, dt, def_.gravity);
   next.mesh = std::move(mesh);

@@ -89,6 +89,8 @@ class FluidSolver {
     /// Free slip: the fluid's tangential velocity relative to the wall at each wall node at the
     /// end of the last step, m/s (0 where the node was dry).
     std::vector<double> wall_slip;
+    /// How long each wall node has been wet without a break, s (the age of its boundary layer).
+    std::vector<double> wall_wet_time;
     bool has_walls = false;
     long steps = 0;
   };

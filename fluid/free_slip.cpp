@@ -1,24 +1,32 @@
 #include "fluid/free_slip.hpp"
 
+#include <numbers>
+
 #include <algorithm>
 #include <cmath>
 
 namespace gannet::fluid {
 
 std::vector<Vec2> wall_tangents(const WallNodes& w) {
-  std::vector<Vec2> t(w.size(), Vec2{0.0, 0.0});
+  const std::size_t nw = w.size();
+  std::vector<Vec2> sum(nw, Vec2{0.0, 0.0}), first(nw, Vec2{0.0, 0.0});
+  std::vector<int> count(nw, 0);
+  std::vector<char> corner(nw, 0);
   for (const auto& s : w.segments) {
     Vec2 d{w.x[s[1]] - w.x[s[0]], w.y[s[1]] - w.y[s[0]]};
     const double len = norm(d);
     if (len <= 0.0) continue;
     d = (1.0 / len) * d;
-    t[s[0]] = t[s[0]] + d;
-    t[s[1]] = t[s[1]] + d;
+    for (int j : s) {
+      if (count[j] == 0) first[j] = d;
+      else if (dot(first[j], d) < kCornerCosine) corner[j] = 1;
+      ++count[j];
+      sum[j] = sum[j] + d;
+    }
   }
-  for (auto& v : t) {
-    const double len = norm(v);
-    v = len > 0.0 ? (1.0 / len) * v : Vec2{1.0, 0.0};
-  }
+  std::vector<Vec2> t(nw, Vec2{0.0, 0.0});
+  for (std::size_t j = 0; j < nw; ++j)
+    if (count[j] == 2 && !corner[j]) t[j] = (1.0 / norm(sum[j])) * sum[j];
   return t;
 }
 
@@ -97,6 +105,31 @@ std::vector<double> end_slip(const WallNodes& walls, const std::vector<Vec2>& ta
   for (std::size_t j = 0; j < walls.size(); ++j)
     if (wet[j]) slip[j] = t[j].x * (ux[np + j] - walls.vx[j]) + t[j].y * (uy[np + j] - walls.vy[j]);
   return slip;
+}
+
+WallFriction boundary_layer_friction(const Mesh& mesh, const WallNodes& walls,
+                                     const std::vector<Vec2>& tangents,
+                                     const std::vector<double>& wet_time, const FluidDef& def,
+                                     double dt) {
+  const std::size_t nw = walls.size(), np = mesh.particle_count;
+  WallFriction f;
+  f.k.assign(nw, 0.0);
+  f.wall_t.assign(nw, 0.0);
+  std::vector<double> length(nw, 0.0);  // half the length of each node's segments, m
+  for (const auto& s : walls.segments) {
+    const double half =
+        0.5 * std::hypot(walls.x[s[1]] - walls.x[s[0]], walls.y[s[1]] - walls.y[s[0]]);
+    length[s[0]] += half, length[s[1]] += half;
+  }
+  const double nu = def.viscosity / def.density;
+  for (std::size_t j = 0; j < nw; ++j) {
+    if (!mesh.in_element[np + j]) continue;
+    const double delta =
+        std::min(def.spacing, std::sqrt(std::numbers::pi * nu * std::max(wet_time[j], dt)));
+    f.k[j] = def.viscosity * length[j] / delta;
+    f.wall_t[j] = tangents[j].x * walls.vx[j] + tangents[j].y * walls.vy[j];
+  }
+  return f;
 }
 
 }  // namespace gannet::fluid

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/vec2.hpp"
+#include "fluid/fluid_def.hpp"
 #include "fluid/mesh.hpp"
 #include "fluid/particles.hpp"
 #include "fluid/system.hpp"
@@ -14,7 +15,14 @@
 
 namespace gannet::fluid {
 
-/// The unit tangent of the wall at each wall node: the mean of its segments' directions.
+/// A wall node whose two segments turn by more than 45 degrees is a corner.
+constexpr double kCornerCosine = 0.70710678118654752;
+
+/// The unit tangent of the wall at each wall node: the mean of its two segments' directions.
+/// Zero where the wall has no one direction: at a corner (kCornerCosine), at the end of an open
+/// polyline (which may meet another target's wall, as a piston meets the side walls of its
+/// channel), and at a node of one or three segments or more. Such a node takes the wall's
+/// velocity (number_dofs): sliding along a mean direction there would let the fluid through.
 std::vector<Vec2> wall_tangents(const WallNodes& w);
 
 /// Each wall node's slip at t^n, m/s: last_slip at its departure point c dt upstream (dt in s).
@@ -28,6 +36,14 @@ void add_departure_slip(NodalFields& fields, std::vector<double>& ux, std::vecto
                         const Particles& P, const Mesh& mesh, const WallNodes& old_walls,
                         const WallLoads& old_loads, const std::vector<double>& last_slip,
                         const std::vector<Vec2>& tangents, double dt);
+
+/// The modelled no slip's boundary layer (Stokes' first problem): at each wet wall node, the
+/// shear mu u_rel / delta with delta = sqrt(pi nu t), t its wet time (at least dt, s), capped at
+/// the spacing h, over half its segments' length at t^{n+1}.
+WallFriction boundary_layer_friction(const Mesh& mesh, const WallNodes& walls,
+                                     const std::vector<Vec2>& tangents,
+                                     const std::vector<double>& wet_time, const FluidDef& def,
+                                     double dt);
 
 /// The slip at the end of the step, m/s: (ux, uy) at wall node np + j less the wall's velocity.
 std::vector<double> end_slip(const WallNodes& walls, const std::vector<Vec2>& tangents,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "fluid/volume_correction.hpp"
@@ -62,13 +63,12 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
   // riding along it a fraction of h above moves at the sheet's speed, and the wall triangles it
   // shares with the fluid above it invert within half a step; so free slip clears more.
   const double clearance =
-      def.wall_condition == WallCondition::free_slip ? kSlipWallClearance : kWallClearance;
-  const int at_wall = remove_at_wall(P, mesh, w, clearance * def.spacing, keep);
-  int removed = at_wall;
+      def.wall_condition == WallCondition::no_slip_nodal ? kWallClearance : kSlipWallClearance;
+  int at_wall = remove_at_wall(P, mesh, w, clearance * def.spacing, keep);
   // Reference volumes move with the fluid they stand for: a particle removed at the wall leaves
   // its volume to the particles it shared triangles with.
   if (at_wall > 0) {
-    std::vector<double> weight(np, 0.0);
+    std::vector<double> weight(np, 0.0);  // m^2
     std::vector<int> receivers(np, 0);
     for (const auto& t : mesh.triangles)
       for (int victim : t)
@@ -80,8 +80,31 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
         for (int n : t)
           if (!mesh.is_wall(n) && keep[n]) weight[n] += P.volume[victim] / receivers[victim];
       }
+    // A particle all of whose triangles' particles go too leaves its share to the nearest
+    // particles that stay in its fragment (equally, when several are as near); when none stays
+    // (a film on the wall), it stays itself.
+    for (std::size_t v = 0; v < np; ++v) {
+      if (keep[v] || receivers[v] > 0) continue;
+      double best = std::numeric_limits<double>::infinity();
+      std::vector<std::size_t> nearest;
+      for (std::size_t i = 0; i < np; ++i) {
+        if (!keep[i] || mesh.fragment[i] != mesh.fragment[v]) continue;
+        const double d = std::hypot(P.x[i] - P.x[v], P.y[i] - P.y[v]);
+        if (d < best * (1.0 - 1e-12))
+          best = d, nearest.assign(1, i);
+        else if (d <= best * (1.0 + 1e-12))
+          nearest.push_back(i);
+      }
+      if (nearest.empty()) {
+        keep[v] = 1, --at_wall;
+        continue;
+      }
+      const double share = 1.0 / static_cast<double>(nearest.size());
+      for (std::size_t i : nearest) weight[i] += share * P.volume[v];
+    }
     for (std::size_t i = 0; i < np; ++i) P.volume[i] += weight[i];
   }
+  int removed = at_wall;
   // Particles closer than gamma h, joined into clusters through the pairs (of a mesh edge)
   // they form. Each cluster becomes one particle that carries the cluster's volume and its
   // momentum (its velocity the volume-weighted mean), at the volume-weighted centroid of its
@@ -114,11 +137,12 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
     for (std::size_t i = 0; i < np; ++i) {
       if (!keep[i]) continue;
       Sum& c = sums[static_cast<std::size_t>(root(static_cast<int>(i)))];
-      const double v = std::max(P.volume[i], 0.0), w = v > 0.0 ? v : 1e-300;
+      const double v = std::max(P.volume[i], 0.0), wi = v > 0.0 ? v : 1e-300;
       const Vec2 x{P.x[i], P.y[i]};
-      c.volume += P.volume[i], c.weight += w, ++c.members;
-      c.at = c.at + w * x, c.velocity = c.velocity + w * Vec2{P.vx[i], P.vy[i]}, c.p += w * P.p[i];
-      if (mesh.free_surface[i]) c.surface_weight += w, c.surface_at = c.surface_at + w * x;
+      c.volume += P.volume[i], c.weight += wi, ++c.members;
+      c.at = c.at + wi * x, c.velocity = c.velocity + wi * Vec2{P.vx[i], P.vy[i]};
+      c.p += wi * P.p[i];
+      if (mesh.free_surface[i]) c.surface_weight += wi, c.surface_at = c.surface_at + wi * x;
     }
     for (std::size_t i = 0; i < np; ++i) {
       if (!keep[i]) continue;

@@ -5,6 +5,13 @@
 
 namespace gannet::fluid {
 
+double pspg_tau(double he, const ElementParams& q) {
+  if (q.tau_form == PspgTau::paper) return he / (2.0 * q.scaling_velocity);
+  const double nu = q.viscosity / q.density;
+  const double t = 2.0 / q.dt, u = 2.0 * q.scaling_velocity / he, v = 4.0 * nu / (he * he);
+  return 1.0 / std::sqrt(t * t + u * u + v * v);
+}
+
 ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<double, 3>& y,
                            const std::array<double, 3>& un, const std::array<double, 3>& vn,
                            const ElementParams& q) {
@@ -19,7 +26,7 @@ ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<doub
     c[i] = (x[k] - x[j]) / twice_area;
   }
   const double he = 2.0 * std::sqrt(A / std::numbers::pi);
-  const double tau = he / (2.0 * q.scaling_velocity);
+  const double tau = pspg_tau(he, q);
   const double mass = q.density * A / 3.0;  // lumped, per node
   const double mu = q.viscosity;
   e.area = A;
@@ -37,6 +44,7 @@ ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<doub
     e.b[ui] += mass * (un[i] / q.dt + q.gx);
     e.b[vi] += mass * (vn[i] / q.dt + q.gy);
     double sum_u = 0.0;  // (tau/dt)(grad N_i, u^n) + tau (grad N_i, g), continuity right side
+    double div_n = 0.0;  // (N_i, div u^n)
     for (int j = 0; j < 3; ++j) {
       const int uj = 3 * j, vj = uj + 1, pj = uj + 2;
       // 2 mu (eps(w), eps(u))
@@ -53,8 +61,10 @@ ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<doub
       // (tau/rho)(grad q, grad p)
       at(pi, pj) += tau_rho_area * (b[i] * b[j] + c[i] * c[j]);
       sum_u += b[i] * un[j] + c[i] * vn[j];
+      div_n += b[j] * un[j] + c[j] * vn[j];
     }
     e.b[pi] += tau_dt * A / 3.0 * sum_u + tau * A * (b[i] * q.gx + c[i] * q.gy);
+    if (q.divergence_removed < 1.0) e.b[pi] += (1.0 - q.divergence_removed) * third * div_n;
   }
   return e;
 }

@@ -5,21 +5,32 @@
 // Local dofs are ordered (u1, v1, p1, u2, v2, p2, u3, v3, p3). Rows 3a and 3a+1 are node a's
 // momentum equations, row 3a+2 its continuity equation:
 //   momentum:   rho/dt M (u - u^n) + 2 mu (eps(w), eps(u)) - (div w, p) = (w, rho g)
-//   continuity: (q, div u) + tau/rho (grad q, rho (u - u^n)/dt + grad p - rho g) = 0
-// with tau = h_e / (2 U) and h_e the diameter of the circle of the element's area.
+//   continuity: (q, div u) + tau/rho (grad q, rho (u - u^n)/dt + grad p - rho g)
+//                 = (1 - f) (q, div u^n), f = divergence_removed (1 at the nominal dt)
+// with tau = h_e / (2 U) (the paper's) or the Tezduyar-Shakib form bounded by dt, and h_e the
+// diameter of the circle of the element's area.
 
 #include <array>
+
+#include "fluid/fluid_def.hpp"
 
 namespace gannet::fluid {
 
 /// Physical and numerical constants that one element needs.
 struct ElementParams {
-  double density = 1000.0;        ///< rho, kg/m^3
-  double viscosity = 1.0e-3;      ///< mu, Pa s
-  double gx = 0.0, gy = 0.0;      ///< gravity, m/s^2
-  double scaling_velocity = 1.0;  ///< U of tau, m/s
-  double dt = 1.0e-5;             ///< time step, s
+  double density = 1000.0;            ///< rho, kg/m^3
+  double viscosity = 1.0e-3;          ///< mu, Pa s
+  double gx = 0.0, gy = 0.0;          ///< gravity, m/s^2
+  double scaling_velocity = 1.0;      ///< U of tau, m/s
+  double dt = 1.0e-5;                 ///< time step, s
+  PspgTau tau_form = PspgTau::paper;  ///< the form of tau
+  /// The fraction of the divergence of u^n on this mesh that the step removes: 1 at the nominal
+  /// time step, dt / nominal dt in a shorter one (the rest stays for the next steps).
+  double divergence_removed = 1.0;
 };
+
+/// The PSPG parameter of an element of size h_e (m) under q, s.
+double pspg_tau(double he, const ElementParams& q);
 
 /// One element's matrix (row-major, 9 x 9) and right-hand side (9).
 struct ElementSystem {

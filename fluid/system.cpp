@@ -126,7 +126,7 @@ DofMap number_dofs(const Mesh& mesh, std::size_t particles, const WallNodes& wal
       continue;
     }
     const std::size_t j = n - np;
-    if (slip) {
+    if (slip && (tangents[j].x != 0.0 || tangents[j].y != 0.0)) {
       d.rotated = true, d.tx = tangents[j].x, d.ty = tangents[j].y;
       d.u = {ndof++, -1};
       d.u_imposed = {0.0, -d.ty * walls.vx[j] + d.tx * walls.vy[j]};
@@ -234,7 +234,7 @@ PspgSystem::PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur)
 
 void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalFields& f,
                           const ElementParams& q, const std::vector<double>& area_change,
-                          int iteration, bool schur) {
+                          int iteration, bool schur, const WallFriction* friction) {
   schur = schur && s_.rows() > 0;
   std::fill(a_.valuePtr(), a_.valuePtr() + a_.nonZeros(), 0.0);
   if (schur) std::fill(s_.valuePtr(), s_.valuePtr() + s_.nonZeros(), 0.0);
@@ -244,7 +244,8 @@ void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalField
     ElementSystem es = element_system(t, f, q, iteration);
     rotate_to_wall_frame(t, dofs, es);
     if (!area_change.empty())
-      for (int a = 0; a < 3; ++a) es.b[3 * a + 2] += area_change[e] / (3.0 * q.dt);
+      for (int a = 0; a < 3; ++a)
+        es.b[3 * a + 2] += q.divergence_removed * area_change[e] / (3.0 * q.dt);
     const auto g = dofs.element_dofs(t);
     std::array<double, 9> imposed{};
     for (int a = 0; a < 3; ++a)
@@ -267,6 +268,13 @@ void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalField
       }
       b_[g[r]] += b;
     }
+  }
+  if (friction == nullptr) return;
+  for (std::size_t w = 0; w < friction->k.size(); ++w) {
+    const NodeDofs& d = dofs.nodes[mesh.particle_count + w];
+    if (!d.rotated || d.u[0] < 0 || !(friction->k[w] > 0.0)) continue;
+    a_.coeffRef(d.u[0], d.u[0]) += friction->k[w];
+    b_[d.u[0]] += friction->k[w] * friction->wall_t[w];
   }
 }
 

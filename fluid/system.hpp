@@ -44,10 +44,10 @@ struct DofMap {
 };
 
 /// Numbers the unknowns of the nodes in elements: wall nodes take the wall velocity (no slip),
-/// or only its normal part (free slip: `tangents` holds the unit wall tangent at each wall node;
-/// empty for no slip), free-surface particles p = 0, and a connected part of the domain with no
-/// p = 0 node gets its pressure pinned at one node, or it would be singular. `particles` is the
-/// particle count of the mesh.
+/// or only its normal part (free slip: `tangents` holds the unit wall tangent at each wall node,
+/// zero at a corner, which takes the wall velocity; empty for no slip), free-surface particles p =
+/// 0, and a connected part of the domain with no p = 0 node gets its pressure pinned at one node,
+/// or it would be singular. `particles` is the particle count of the mesh.
 DofMap number_dofs(const Mesh& mesh, std::size_t particles, const WallNodes& walls,
                    const std::vector<Vec2>& tangents);
 
@@ -61,6 +61,13 @@ struct NodalFields {
 /// the triangle is inverted there; `iteration` (0-based Picard iteration) is for the message.
 ElementSystem element_system(const std::array<int, 3>& t, const NodalFields& f,
                              const ElementParams& q, int iteration);
+
+/// A tangential friction on the sliding wall nodes: the force -k_j (u_t - wall_t_j) on the fluid
+/// at wall node j, along its tangent.
+struct WallFriction {
+  std::vector<double> k;       ///< per wall node, N s/m per m of depth (0: none)
+  std::vector<double> wall_t;  ///< the wall's tangential velocity there, m/s
+};
 
 /// The monolithic matrix and right side on a fixed pattern, built once per remesh, and the
 /// pressure Schur approximation of the block preconditioner on the pressure unknowns (in
@@ -77,8 +84,10 @@ class PspgSystem {
   /// built). `area_change` holds, per element, the area change over the step that its
   /// continuity rows impose, m^2: (q, div u) = (q, s) with s its rate over the element's area
   /// (the mass correction); empty for none. Throws NumericalError on an inverted element.
+  /// `friction`, when given, adds its wall nodes' tangential friction.
   void assemble(const Mesh& mesh, const DofMap& dofs, const NodalFields& f, const ElementParams& q,
-                const std::vector<double>& area_change, int iteration, bool schur);
+                const std::vector<double>& area_change, int iteration, bool schur,
+                const WallFriction* friction = nullptr);
 
   const SparseMatrix& matrix() const { return a_; }
   const Eigen::VectorXd& rhs() const { return b_; }

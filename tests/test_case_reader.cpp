@@ -262,10 +262,10 @@ TEST_F(CaseReader, ProbeOnMissingTargetIsAnError) {
 }
 
 TEST_F(CaseReader, UnknownWallConditionIsAnError) {
-  // wall_condition takes one of two words; the message lists them.
+  // wall_condition takes one of three words; the message lists them.
   const std::string m = error_of(with_line(kWallLine, "wall_condition = \"sticky\""));
   expect_located(m, kWallLine, "fluid.wall_condition");
-  EXPECT_TRUE(contains(m, "\"no_slip\" or \"free_slip\""));
+  EXPECT_TRUE(contains(m, "\"no_slip\", \"no_slip_nodal\" or \"free_slip\""));
 }
 
 TEST_F(CaseReader, UnknownLinearSolverIsAnError) {

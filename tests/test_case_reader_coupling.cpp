@@ -148,7 +148,7 @@ TEST_F(CaseReaderCoupling, UnknownSchemeIsAnError) {
   const std::string m = error_of(with_line(kSchemeLine, "scheme = \"gauss_seidel\""));
   expect_located(m, kSchemeLine, "coupling.scheme");
   EXPECT_TRUE(contains(
-      m, "must be \"one_way\" or \"explicit\" or \"implicit\" or \"iqn_ils\", not 'gauss_seidel'"));
+      m, "must be \"one_way\", \"explicit\", \"implicit\" or \"iqn_ils\", not 'gauss_seidel'"));
   EXPECT_TRUE(contains(m, "Set e.g. scheme = \"one_way\""));
 }
 

@@ -198,7 +198,7 @@ TEST_F(CaseTargets, OneWayWithAMovingTargetIsAnError) {
 
 TEST_F(CaseTargets, UnknownMountIsAnError) {
   expect_error(with_line(kFlap, kMountLine, "mount = \"glued\""), kMountLine, "target.flap.mount",
-               "\"hinged\" or \"springs\" or \"free\"");
+               "\"hinged\", \"springs\" or \"free\"");
 }
 
 TEST_F(CaseTargets, NegativeStiffnessIsAnError) {
@@ -251,7 +251,7 @@ TEST_F(CaseTargets, BeamValuesOutOfRangeAreErrors) {
   expect_error(with_line(kBeam, kElementsLine, "elements = 0"), kElementsLine,
                "target.panel.elements", "an integer >= 1");
   expect_error(with_line(kBeam, kEndConditionLine, "end_condition = \"welded\""), kEndConditionLine,
-               "target.panel.end_condition", "\"clamped\" or \"pinned\" or \"free\"");
+               "target.panel.end_condition", "\"clamped\", \"pinned\" or \"free\"");
   expect_error(with_line(kBeam, kBeamStartLine, "start = [0.1, -0.002]"), 19, "target.panel.end",
                "the same point as start");
 }

@@ -138,6 +138,10 @@ PistonRun run(Scheme scheme, int steps, double mass = kLightPiston, int max_iter
   fd.contact_distance = 0.6;  // particles sit h/2 from the walls
   fd.scaling_velocity = std::sqrt(kG * kRows * kH);
   fd.domain = {{-0.1, -0.1}, {0.2, 0.2}};
+  // The side walls stop h/2 above the piston, so the channel's corners are gaps between two
+  // targets. Walls that hold the fluid at their nodes close them; walls the fluid slides along
+  // (free slip, the modelled no slip) let the column drain through them, as a real gap would.
+  fd.wall_condition = fluid::WallCondition::no_slip_nodal;
   fluid::Particles P;
   for (int j = 0; j < kRows; ++j)
     for (int i = 0; i < kColumns; ++i) P.push_back((i + 0.5) * kH, (j + 0.5) * kH, 0.0, 0.0);

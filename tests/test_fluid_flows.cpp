@@ -15,13 +15,16 @@ using namespace gannet::fluid::fixtures;
 // along the floor and the side walls within 2%, and speeds under 1e-3 m/s after 200 steps.
 // Particles sit at cell centres, h/2 from the walls, so the contact distance is 0.6 h here; the
 // walls rise to the free surface.
-// Run with each linear solver.
-void check_hydrostatic_column(LinearSolverKind solver) {
+// Run with each linear solver, and under each wall condition: the tank's corners must hold the
+// fluid under the sliding ones too.
+void check_hydrostatic_column(LinearSolverKind solver,
+                              WallCondition wall = WallCondition::no_slip) {
   const double h = 0.01, g = 9.81;  // m, m/s^2
   const int n = 10;                 // 10 x 10 particles: a 0.1 m square column
   FluidDef def = water(h, std::sqrt(g * n * h));
   def.gravity = {0.0, -g};
   def.linear_solver = solver;
+  def.wall_condition = wall;
   def.contact_distance = 0.6;
   const double top = (n - 0.5) * h;
   std::vector<std::array<double, 2>> tank{{0.0, top},   {0.0, 0.5 * h},   {0.0, 0.0},
@@ -56,6 +59,12 @@ TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepth) {
 }
 TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepthWithFgmres) {
   check_hydrostatic_column(LinearSolverKind::fgmres);
+}
+TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepthUnderFreeSlip) {
+  check_hydrostatic_column(LinearSolverKind::umfpack, WallCondition::free_slip);
+}
+TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepthUnderNodalNoSlip) {
+  check_hydrostatic_column(LinearSolverKind::umfpack, WallCondition::no_slip_nodal);
 }
 
 // A free block translating at 10 m/s in zero gravity: the exact solution is u = u0, p = 0.

@@ -26,16 +26,16 @@ Mesh walls_only(const WallNodes& w) {
 
 }  // namespace
 
-// The tangent at a node is the mean of its segments' directions: along a leg, the leg's; at a
-// right-angle corner, the diagonal; at a lone node, +x. Tolerance 1e-15 (unit vectors).
+// The tangent at a node is the mean of its two segments' directions: along a leg, the leg's.
+// There is none (zero) at a right-angle corner, at the polyline's two ends and at a lone node.
+// Tolerance 1e-15 (unit vectors).
 TEST(FluidFreeSlip, TangentsOfAPolyline) {
   WallNodes w = polyline({{0.0, 0.0}, {2 * kH, 0.0}, {2 * kH, 2 * kH}}, kH);
   w.x.push_back(1.0), w.y.push_back(1.0), w.vx.push_back(0.0), w.vy.push_back(0.0),
       w.owner.push_back(1);
   ASSERT_EQ(w.size(), 6u);
   const std::vector<gannet::Vec2> t = wall_tangents(w);
-  const double r = std::sqrt(0.5);
-  const double expected[6][2] = {{1, 0}, {1, 0}, {r, r}, {0, 1}, {0, 1}, {1, 0}};
+  const double expected[6][2] = {{0, 0}, {1, 0}, {0, 0}, {0, 1}, {0, 0}, {0, 0}};
   for (std::size_t j = 0; j < w.size(); ++j) {
     EXPECT_NEAR(t[j].x, expected[j][0], 1e-15) << j;
     EXPECT_NEAR(t[j].y, expected[j][1], 1e-15) << j;
@@ -49,7 +49,7 @@ TEST(FluidFreeSlip, TangentsOfAPolyline) {
 // the flow reversed, upstream is the other side. Tolerance 1e-12 relative.
 TEST(FluidFreeSlip, DepartureSlipIsTheUpstreamValue) {
   const WallNodes w = polyline({{0.0, 0.0}, {10 * kH, 0.0}}, kH);
-  const std::vector<gannet::Vec2> t = wall_tangents(w);
+  const std::vector<gannet::Vec2> t(w.size(), {1.0, 0.0});  // the ends too, as on a longer wall
   const std::vector<char> wet(w.size(), 1);
   const double dt = 1e-4;  // s: s dt < h
   for (const double sign : {1.0, -1.0}) {
@@ -77,8 +77,9 @@ TEST(FluidFreeSlip, DryNodeTakesTheParticlesSlip) {
   m.particle_count = 1, m.wall_count = 2;
   m.triangles = {{1, 2, 0}};
   m.in_element.assign(3, 1);
-  const std::vector<double> c = departure_slip(
-      P, w, std::vector<char>(2, 0), std::vector<double>(2, 0.0), m, wall_tangents(w), 1e-4);
+  const std::vector<double> c =
+      departure_slip(P, w, std::vector<char>(2, 0), std::vector<double>(2, 0.0), m,
+                     std::vector<gannet::Vec2>(2, {1.0, 0.0}), 1e-4);
   EXPECT_NEAR(c[0], 3.0, 3e-15);
   EXPECT_NEAR(c[1], 3.0, 3e-15);
 }
@@ -90,6 +91,7 @@ TEST(FluidFreeSlip, EndSlipIsRelativeTangentialVelocity) {
   w.vx = {1.0, 1.0, 1.0};
   const std::size_t np = 2;
   const std::vector<double> ux = {9.0, 9.0, 4.0, 2.5, 7.0}, uy = {9.0, 9.0, 0.0, 0.0, 0.0};
-  const std::vector<double> s = end_slip(w, wall_tangents(w), {1, 1, 0}, ux, uy, np);
+  const std::vector<double> s =
+      end_slip(w, std::vector<gannet::Vec2>(3, {1.0, 0.0}), {1, 1, 0}, ux, uy, np);
   EXPECT_EQ(s, (std::vector<double>{3.0, 1.5, 0.0}));
 }

@@ -104,8 +104,8 @@ TEST(FluidMass, ImpactKeepsTheAreaWithinOnePercent) {
       try {
         st = fluid.step(d, walls);
         break;
-      } catch (const gannet::NumericalError&) {
-        ASSERT_GT(d, dt / 16) << "step " << k << " fails at dt/16";
+      } catch (const gannet::NumericalError& e) {
+        ASSERT_GT(d, dt / 16) << "step " << k << " fails at dt/16: " << e.what();
       }
     }
     changed += st.added + st.removed;
