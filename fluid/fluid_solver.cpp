@@ -9,6 +9,7 @@
 #include "common/error.hpp"
 #include "fluid/free_slip.hpp"
 #include "fluid/linear_solver.hpp"
+#include "fluid/momentum.hpp"
 #include "fluid/move.hpp"
 #include "fluid/particle_quality.hpp"
 #include "fluid/picard.hpp"
@@ -51,6 +52,9 @@ void FluidSolver::initialize(const WallNodes& walls) {
   for (std::size_t i = 0; i < P.size(); ++i)
     P.flags[i] = (mesh.free_surface[i] ? kFreeSurface : 0) | (mesh.in_element[i] ? kInElement : 0);
   set_missing_volumes(P, mesh, walls, def_.spacing);
+  std::vector<double> masses = nodal_areas(P, mesh, walls, def_.spacing);  // m^2
+  for (double& m : masses) m *= def_.density;
+  carry_masses(P, mesh, masses, def_.density, def_.spacing);
   state_.loads.fx.assign(walls.size(), 0.0), state_.loads.fy.assign(walls.size(), 0.0);
   state_.loads.p.assign(walls.size(), 0.0), state_.loads.wet.assign(walls.size(), 0);
   state_.wall_slip.assign(walls.size(), 0.0);
@@ -124,6 +128,8 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     clock = Clock::now();
     if (k > 0) pull_back_inverted(fields, mesh, P, it, old_walls, walls, dt);
     set_midpoint_configuration(fields, P, it, old_walls, walls, dt);
+    shift_to_carried_momentum(fields, mesh, P,
+                              lumped_masses(mesh, fields.x, fields.y, def_.density));
     system.assemble(mesh, dofs, fields, element_params, volume_change, k, schur && k == 0,
                     friction.k.empty() ? nullptr : &friction);
     stats.seconds_assemble += seconds_since(clock);
@@ -141,6 +147,8 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
 
   clock = Clock::now();
   set_midpoint_configuration(fields, P, it, old_walls, walls, dt);
+  const std::vector<double> masses = lumped_masses(mesh, fields.x, fields.y, def_.density);
+  shift_to_carried_momentum(fields, mesh, P, masses);
   compute_loads(mesh, fields, element_params, it.ux, it.uy, it.pr, def_.picard_max_iterations,
                 next.loads);
   if (slip) next.wall_slip = end_slip(walls, tangents, next.loads.wet, it.ux, it.uy, np);
@@ -148,6 +156,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     next.wall_wet_time[j] = next.loads.wet[j] ? next.wall_wet_time[j] + dt : 0.0;
   next.x_before = P.x, next.y_before = P.y;
   move_particles(P, mesh, it.ux, it.uy, it.pr, dt, def_.gravity);
+  carry_masses(P, mesh, masses, def_.density, def_.spacing);
   next.mesh = std::move(mesh);
   next.walls = walls;
   ++next.steps;
@@ -177,9 +186,8 @@ double FluidSolver::kinetic_energy() const {
 
 Vec2 FluidSolver::momentum() const {
   const Particles& P = state_.particles;
-  const auto a = nodal_areas(P, state_.mesh, state_.walls, def_.spacing);
   Vec2 m{0.0, 0.0};
-  for (std::size_t i = 0; i < P.size(); ++i) m = m + (def_.density * a[i]) * Vec2{P.vx[i], P.vy[i]};
+  for (std::size_t i = 0; i < P.size(); ++i) m = m + P.mass[i] * Vec2{P.vx[i], P.vy[i]};
   return m;
 }
 

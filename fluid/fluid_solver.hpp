@@ -65,7 +65,8 @@ class FluidSolver {
   double reference_volume() const;
   /// Kinetic energy of the particles, with lumped nodal masses, J/m.
   double kinetic_energy() const;
-  /// Momentum of the particles, with lumped nodal masses, kg m/s per metre.
+  /// Momentum of the particles, kg m/s per metre: their velocities times the masses they carry
+  /// out of the last step (fluid/momentum.hpp), the lumped masses of its solve.
   Vec2 momentum() const;
 
   /// Penetration recovery (coupling/ asks the targets, docs/design.md, "One time step"): f(x0, y0,

@@ -66,9 +66,10 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
       def.wall_condition == WallCondition::no_slip_nodal ? kWallClearance : kSlipWallClearance;
   int at_wall = remove_at_wall(P, mesh, w, clearance * def.spacing, keep);
   // Reference volumes move with the fluid they stand for: a particle removed at the wall leaves
-  // its volume to the particles it shared triangles with.
+  // its volume, and its mass with its momentum, to the particles it shared triangles with.
   if (at_wall > 0) {
-    std::vector<double> weight(np, 0.0);  // m^2
+    std::vector<double> weight(np, 0.0), mass(np, 0.0);  // m^2, kg/m
+    std::vector<Vec2> momentum(np, Vec2{0.0, 0.0});      // N s/m
     std::vector<int> receivers(np, 0);
     for (const auto& t : mesh.triangles)
       for (int victim : t)
@@ -78,7 +79,11 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
       for (int victim : t) {
         if (mesh.is_wall(victim) || keep[victim] || receivers[victim] == 0) continue;
         for (int n : t)
-          if (!mesh.is_wall(n) && keep[n]) weight[n] += P.volume[victim] / receivers[victim];
+          if (!mesh.is_wall(n) && keep[n]) {
+            const double share = 1.0 / receivers[victim];
+            weight[n] += share * P.volume[victim], mass[n] += share * P.mass[victim];
+            momentum[n] = momentum[n] + (share * P.mass[victim]) * Vec2{P.vx[victim], P.vy[victim]};
+          }
       }
     // A particle all of whose triangles' particles go too leaves its share to the nearest
     // particles that stay in its fragment (equally, when several are as near); when none stays
@@ -100,16 +105,27 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
         continue;
       }
       const double share = 1.0 / static_cast<double>(nearest.size());
-      for (std::size_t i : nearest) weight[i] += share * P.volume[v];
+      for (std::size_t i : nearest) {
+        weight[i] += share * P.volume[v], mass[i] += share * P.mass[v];
+        momentum[i] = momentum[i] + (share * P.mass[v]) * Vec2{P.vx[v], P.vy[v]};
+      }
     }
-    for (std::size_t i = 0; i < np; ++i) P.volume[i] += weight[i];
+    for (std::size_t i = 0; i < np; ++i) {
+      P.volume[i] += weight[i];
+      if (!(mass[i] > 0.0)) continue;  // it received nothing: its velocity stays
+      const double total = P.mass[i] + mass[i];
+      P.vx[i] = (P.mass[i] * P.vx[i] + momentum[i].x) / total;
+      P.vy[i] = (P.mass[i] * P.vy[i] + momentum[i].y) / total;
+      P.mass[i] = total;
+    }
   }
   int removed = at_wall;
   // Particles closer than gamma h, joined into clusters through the pairs (of a mesh edge)
   // they form. Each cluster becomes one particle that carries the cluster's volume and its
-  // momentum (its velocity the volume-weighted mean), at the volume-weighted centroid of its
-  // free-surface particles if it has any, so that the surface stays put, else of all of them.
-  // Geometry alone decides, never the particles' order, so a mirror-symmetric fluid stays so.
+  // mass and momentum (its velocity the mass-weighted mean), at the
+  // volume-weighted centroid of its free-surface particles if it has any, so that the surface stays
+  // put, else of all of them. Geometry alone decides, never the particles' order, so a
+  // mirror-symmetric fluid stays so.
   std::vector<int> cluster(np);
   for (std::size_t i = 0; i < np; ++i) cluster[i] = static_cast<int>(i);
   auto root = [&](int i) {
@@ -128,8 +144,8 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
     }
   if (any_pair) {
     struct Sum {
-      double volume = 0.0, weight = 0.0, surface_weight = 0.0;
-      Vec2 at, surface_at, velocity;
+      double volume = 0.0, weight = 0.0, surface_weight = 0.0, mass = 0.0;
+      Vec2 at, surface_at, velocity, momentum;
       double p = 0.0;
       int members = 0;
     };
@@ -141,7 +157,8 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
       const Vec2 x{P.x[i], P.y[i]};
       c.volume += P.volume[i], c.weight += wi, ++c.members;
       c.at = c.at + wi * x, c.velocity = c.velocity + wi * Vec2{P.vx[i], P.vy[i]};
-      c.p += wi * P.p[i];
+      c.p += wi * P.p[i], c.mass += P.mass[i];
+      c.momentum = c.momentum + P.mass[i] * Vec2{P.vx[i], P.vy[i]};
       if (mesh.free_surface[i]) c.surface_weight += wi, c.surface_at = c.surface_at + wi * x;
     }
     for (std::size_t i = 0; i < np; ++i) {
@@ -158,8 +175,9 @@ ParticleChanges improve_particles(Particles& P, const Mesh& mesh, const WallNode
       const Vec2 at = c.surface_weight > 0.0 ? (1.0 / c.surface_weight) * c.surface_at
                                              : (1.0 / c.weight) * c.at;
       P.x[i] = at.x, P.y[i] = at.y;
-      P.vx[i] = c.velocity.x / c.weight, P.vy[i] = c.velocity.y / c.weight, P.p[i] = c.p / c.weight;
-      P.volume[i] = c.volume;
+      const Vec2 v = c.mass > 0.0 ? (1.0 / c.mass) * c.momentum : (1.0 / c.weight) * c.velocity;
+      P.vx[i] = v.x, P.vy[i] = v.y, P.p[i] = c.p / c.weight;
+      P.volume[i] = c.volume, P.mass[i] = c.mass;
     }
   }
 

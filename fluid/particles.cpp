@@ -22,14 +22,14 @@ void reorder(std::vector<T>& v, const std::vector<std::size_t>& order) {
 
 void Particles::compact(const std::vector<char>& keep) {
   keep_where(x, keep), keep_where(y, keep), keep_where(vx, keep), keep_where(vy, keep);
-  keep_where(p, keep), keep_where(volume, keep), keep_where(dilatation, keep),
-      keep_where(flags, keep), keep_where(id, keep);
+  keep_where(p, keep), keep_where(volume, keep), keep_where(dilatation, keep);
+  keep_where(mass, keep), keep_where(flags, keep), keep_where(id, keep);
 }
 
 void Particles::permute(const std::vector<std::size_t>& order) {
   reorder(x, order), reorder(y, order), reorder(vx, order), reorder(vy, order);
-  reorder(p, order), reorder(volume, order), reorder(dilatation, order), reorder(flags, order),
-      reorder(id, order);
+  reorder(p, order), reorder(volume, order), reorder(dilatation, order);
+  reorder(mass, order), reorder(flags, order), reorder(id, order);
 }
 
 std::string where(double x, double y) {

@@ -28,6 +28,10 @@ struct Particles {
   /// The relative area change per step that the mass correction last applied to the particle's
   /// fragment (its smoothed state, FluidDef::mass_correction), 1 per step.
   std::vector<double> dilatation;
+  /// The mass the particle carries from the last step into the next, kg/m (fluid/momentum.hpp):
+  /// its lumped mass in that step's solve, kept while it flies free. Its momentum is this mass
+  /// times its velocity. The remeshing hands it on with the volume; a new particle has none.
+  std::vector<double> mass;
   std::vector<std::uint8_t> flags;  ///< ParticleFlag bits
   std::vector<std::uint64_t> id;    ///< persistent identity: never reused, kept through reordering
   std::uint64_t next_id = 0;        ///< the id the next appended particle gets
@@ -37,7 +41,7 @@ struct Particles {
   /// A negative reference volume `pv`, m^2, is set by the first mesh that holds the particle.
   void push_back(double px, double py, double pvx, double pvy, double pp = 0.0, double pv = -1.0) {
     x.push_back(px), y.push_back(py), vx.push_back(pvx), vy.push_back(pvy), p.push_back(pp);
-    volume.push_back(pv), dilatation.push_back(0.0);
+    volume.push_back(pv), dilatation.push_back(0.0), mass.push_back(0.0);
     flags.push_back(0);
     id.push_back(next_id++);
   }

@@ -69,8 +69,9 @@ TEST(FluidParticleQuality, CloseInteriorParticleGoesTheSurfaceOneStays) {
 }
 
 // Two free-surface particles closer than gamma h merge into one at their volume-weighted
-// centroid, with their volume-weighted velocity: the pair's volume, first moment and momentum
-// are kept. Reference: those weighted means, to 1e-15 m and 1e-14 m/s (round-off).
+// centroid, with the sum of the masses they carry and their mass-weighted velocity: the pair's
+// volume, first moment, mass and momentum are kept. Reference: those sums and weighted means,
+// to 1e-15 m and 1e-14 relative (round-off).
 TEST(FluidParticleQuality, CloseSurfaceParticlesMergeKeepingVolumeAndMomentum) {
   Particles P = block(6, 6, kH, 0.0, 0.0);
   const int a = find(P, kH, 0.0), b = find(P, 2 * kH, 0.0);
@@ -80,8 +81,11 @@ TEST(FluidParticleQuality, CloseSurfaceParticlesMergeKeepingVolumeAndMomentum) {
   ASSERT_TRUE(mesh.free_surface[a] && mesh.free_surface[b]);
   set_shares(P, mesh);
   const double va = P.volume[a], vb = P.volume[b], merged = va + vb;
+  // The masses they carry from the last step are not in proportion to their volumes.
+  const double ma = 1.1 * kRho * va, mb = 0.8 * kRho * vb;  // kg/m
+  P.mass[a] = ma, P.mass[b] = mb;
   const double x = (va * kH + vb * 1.4 * kH) / merged;
-  const double mx = va * 1.0 + vb * 3.0, my = vb * -2.0;  // momentum over rho, m^3/s per m
+  const double px = ma * 1.0 + mb * 3.0, py = mb * -2.0;  // momentum, N s/m
   const ParticleChanges c = improve_particles(P, mesh, WallNodes{}, no_additions());
   EXPECT_EQ(c.removed, 1);
   ASSERT_EQ(P.size(), 35u);
@@ -89,8 +93,9 @@ TEST(FluidParticleQuality, CloseSurfaceParticlesMergeKeepingVolumeAndMomentum) {
   EXPECT_NEAR(P.x[kept], x, 1e-15);
   EXPECT_NEAR(P.y[kept], 0.0, 1e-15);
   EXPECT_EQ(P.volume[kept], merged);
-  EXPECT_NEAR(P.volume[kept] * P.vx[kept], mx, 1e-14 * std::abs(mx));
-  EXPECT_NEAR(P.volume[kept] * P.vy[kept], my, 1e-14 * std::abs(my));
+  EXPECT_EQ(P.mass[kept], ma + mb);
+  EXPECT_NEAR(P.mass[kept] * P.vx[kept], px, 1e-14 * std::abs(px));
+  EXPECT_NEAR(P.mass[kept] * P.vy[kept], py, 1e-14 * std::abs(py));
 }
 
 // A mirror-symmetric lattice stays symmetric through particle quality: the two mirror images of
@@ -151,13 +156,17 @@ TEST(FluidParticleQuality, LargeElementGetsAParticleAtItsCentroid) {
 // four particles: 0 at (h/2, 0.05 h), under the clearance kWallClearance h = 0.1 h, and 1, 2, 3
 // at 0.9 h above the wall nodes. Particle 0 alone is removed, at the wall, and its reference
 // volume goes to the particles it shared triangles with, an equal part per triangle and
-// particle: 1 and 2 share two triangles with it each, so each takes half. Exact counts; the
-// volumes to 4 ulps (EXPECT_DOUBLE_EQ: the round-off of one sum).
+// particle: 1 and 2 share two triangles with it each, so each takes half. So does its mass
+// (fluid/momentum.hpp), with its momentum: the receivers' velocity becomes the mass-weighted
+// mean. Exact counts; the volumes, masses and velocities to 4 ulps (EXPECT_DOUBLE_EQ: the
+// round-off of one sum).
 TEST(FluidParticleQuality, ParticleAtTheWallIsRemovedAndItsVolumeHandedOn) {
   Particles P;
   P.push_back(0.5 * kH, 0.05 * kH, 0.0, 0.0);
   for (double x : {0.0, kH, 2 * kH}) P.push_back(x, 0.9 * kH, 0.0, 0.0);
   P.volume = {1.0 * kH * kH, 2.0 * kH * kH, 3.0 * kH * kH, 4.0 * kH * kH};
+  P.mass = {1e-3, 2e-3, 3e-3, 4e-3};  // kg/m
+  P.vy = {-4.0, -1.0, -1.0, -1.0};    // m/s: the removed one runs into the wall
   const WallNodes walls = polyline({{0.0, 0.0}, {2 * kH, 0.0}}, kH);
   ASSERT_EQ(walls.size(), 3u);
   Mesh mesh;
@@ -179,6 +188,12 @@ TEST(FluidParticleQuality, ParticleAtTheWallIsRemovedAndItsVolumeHandedOn) {
   EXPECT_EQ(P.y, (std::vector<double>{0.9 * kH, 0.9 * kH, 0.9 * kH}));
   const std::array<double, 3> expected{2.5 * kH * kH, 3.5 * kH * kH, 4.0 * kH * kH};
   for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(P.volume[k], expected[k]) << k;
+  // Its mass goes the same way, and its momentum with it: the receivers slow down.
+  const std::array<double, 3> mass{2.5e-3, 3.5e-3, 4e-3}, vy{-1.6, -(3e-3 + 2e-3) / 3.5e-3, -1.0};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_DOUBLE_EQ(P.mass[k], mass[k]) << k;
+    EXPECT_DOUBLE_EQ(P.vy[k], vy[k]) << k;
+  }
 }
 
 // Above a convex corner of a wall no segment's strip holds a particle, so a particle straight

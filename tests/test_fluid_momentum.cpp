@@ -1,0 +1,88 @@
+// The momentum the particles carry between steps (fluid/momentum.hpp): the per-fragment shift of
+// u^n, and a whole impact whose impulse on the wall and momentum left add up to the initial
+// momentum.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "common/error.hpp"
+#include "fluid/fluid_solver.hpp"
+#include "fluid/momentum.hpp"
+#include "fluid_fixtures.hpp"
+
+using namespace gannet::fluid;
+using namespace gannet::fluid::fixtures;
+
+namespace {
+constexpr double kH = 0.001;  // m
+}  // namespace
+
+// A block of 8 x 8 particles and, apart, a lone triangle of three (spray). Each particle carries a
+// mass that is not its lumped mass on this mesh. The shift gives the block, on its lumped
+// masses, the momentum it carries, to round-off, with one velocity for all its particles; the
+// spray keeps its velocities. Reference: sum M v of the block; 1e-12 relative.
+TEST(FluidMomentum, ShiftGivesABulkFragmentItsCarriedMomentum) {
+  Particles P = block(8, 8, kH, 0.0, 0.0, 3.0, -1.0);
+  for (double x : {0.02, 0.021}) P.push_back(x, 0.0, 5.0, 0.0);
+  P.push_back(0.0205, 0.0008, 5.0, 0.0);
+  for (std::size_t i = 0; i < P.size(); ++i) P.vx[i] += 0.1 * static_cast<double>(i % 5);
+  const Mesh mesh = build_mesh(P.x, P.y, {}, {}, {}, MeshParams{kH, 1.2, 0.4});
+  ASSERT_EQ(mesh.fragment_count, 2);
+  const std::vector<double> m = lumped_masses(mesh, P.x, P.y, kRho);
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.mass[i] = m[i] * (1.0 + 0.01 * static_cast<double>(i % 7));
+  NodalFields f;
+  f.un.assign(P.size(), 0.0), f.vn.assign(P.size(), 0.0);
+  shift_to_carried_momentum(f, mesh, P, m);
+  const int bulk = mesh.fragment[0];
+  double carried_x = 0.0, carried_y = 0.0, held_x = 0.0, held_y = 0.0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (mesh.fragment[i] != bulk) {
+      EXPECT_EQ(f.un[i], P.vx[i]) << i;  // spray: no shift
+      EXPECT_EQ(f.vn[i], P.vy[i]) << i;
+      continue;
+    }
+    carried_x += P.mass[i] * P.vx[i], carried_y += P.mass[i] * P.vy[i];
+    held_x += m[i] * f.un[i], held_y += m[i] * f.vn[i];
+    EXPECT_NEAR(f.un[i] - P.vx[i], f.un[0] - P.vx[0], 1e-12) << i;  // one shift for all
+  }
+  EXPECT_NEAR(held_x, carried_x, 1e-12 * std::abs(carried_x));
+  EXPECT_NEAR(held_y, carried_y, 1e-12 * std::abs(carried_y));
+}
+
+// A block 15 h wide and 60 h tall hits a plate at 10 m/s and spreads over it, with particles added,
+// removed and merged, and spray: the plate's impulse plus the fluid's momentum stays the initial
+// momentum. Before the particles carried their masses, the remeshing lost 2-3% of it on an
+// impact. Tolerance: 0.2% of rho A u0 at every step, vertically (what spray makes of its own
+// masses, fluid/momentum.hpp); horizontally the block is symmetric and both terms are ~0.
+TEST(FluidMomentum, ImpactImpulseAndMomentumLeftAddUpToTheInitialMomentum) {
+  const double u0 = 10.0, dt = kH / (3 * u0);
+  FluidSolver fluid(water(kH, u0), block(16, 61, kH, -0.0075, kH, 0.0, -u0));
+  const WallNodes walls = polyline({{-0.1, 0.0}, {0.1, 0.0}}, kH);
+  fluid.initialize(walls);
+  const double p0 = fluid.momentum().y;  // N s/m, negative: downwards
+  ASSERT_NEAR(p0, -kRho * fluid.area() * u0, 1e-9 * std::abs(p0));
+  double impulse_x = 0.0, impulse_y = 0.0;  // on the fluid, N s/m
+  double worst = 0.0;
+  for (int k = 0; k < 150; ++k) {
+    double used = dt;
+    for (double d = dt;; d *= 0.5) {  // a failed step leaves the state unchanged: retry at dt/2
+      try {
+        fluid.step(d, walls);
+        used = d;
+        break;
+      } catch (const gannet::NumericalError& e) {
+        ASSERT_GT(d, dt / 16) << "step " << k << " fails at dt/16: " << e.what();
+      }
+    }
+    for (std::size_t j = 0; j < walls.size(); ++j)
+      impulse_x -= used * fluid.wall_loads().fx[j], impulse_y -= used * fluid.wall_loads().fy[j];
+    const gannet::Vec2 m = fluid.momentum();
+    EXPECT_NEAR(m.y - impulse_y, p0, 2e-3 * std::abs(p0)) << "step " << k;
+    EXPECT_NEAR(m.x - impulse_x, 0.0, 2e-3 * std::abs(p0)) << "step " << k;
+    worst = std::max(worst, std::abs((m.y - impulse_y) / p0 - 1.0));
+  }
+  std::printf("largest |balance - 1| over the steps: %.2e\n", worst);
+}
