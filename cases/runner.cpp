@@ -94,16 +94,22 @@ class RunOutput {
     vx.insert(vx.end(), walls.vx.begin(), walls.vx.end());
     vy.insert(vy.end(), walls.vy.begin(), walls.vy.end());
     p.insert(p.end(), loads.p.begin(), loads.p.end());
+    // The stable ids of fragments.csv, once per frame, for the .vtu file and the csv alike.
+    const std::vector<int> stable = stable_fragment_ids();
     std::vector<std::uint8_t> free(np + nw, 0);
     std::vector<int> fragment(np + nw, -1);
+    std::vector<std::int64_t> id(np + nw, -1);
     for (std::size_t i = 0; i < np; ++i) free[i] = (P.flags[i] & fluid::kFreeSurface) != 0;
-    for (std::size_t i = 0; i < np && i < mesh.fragment.size(); ++i) fragment[i] = mesh.fragment[i];
+    for (std::size_t i = 0; i < np && i < mesh.fragment.size(); ++i)
+      if (mesh.fragment[i] >= 0) fragment[i] = stable[static_cast<std::size_t>(mesh.fragment[i])];
+    for (std::size_t i = 0; i < np; ++i) id[i] = static_cast<std::int64_t>(P.id[i]);
     std::vector<int> triangles;
     triangles.reserve(3 * mesh.triangles.size());
     for (const auto& t : mesh.triangles) triangles.insert(triangles.end(), t.begin(), t.end());
 
     const std::string fluid_file = fmt::format("vtk/fluid_{:06d}.vtu", frames_);
-    postproc::write_fluid_vtu(dir_ / fluid_file, {x, y, vx, vy, p, free, fragment, triangles});
+    postproc::write_fluid_vtu(dir_ / fluid_file,
+                              {x, y, vx, vy, p, free, fragment, triangles, id});
     fluid_series_.add(sim_.time(), fluid_file);
     fluid_series_.write(dir_ / "fluid.pvd");
 
@@ -125,7 +131,7 @@ class RunOutput {
       target_series_.add(sim_.time(), targets_file);
       target_series_.write(dir_ / "targets.pvd");
     }
-    append_fragments();
+    append_fragments(stable);
     history_.write(dir_ / "history.csv");
     ++frames_;
   }
@@ -189,9 +195,18 @@ class RunOutput {
         dir_ / "profiles" / postproc::profile_file_name(probe.def->name, time), s, x, y, p);
   }
 
-  /// Fragment statistics of the current state: t,id,particles,area,cx,cy,vx,vy, with ids that
-  /// stay stable over time (FragmentTracker).
-  void append_fragments() {
+  /// The stable id of each fragment of the current mesh (FragmentTracker); once per frame.
+  std::vector<int> stable_fragment_ids() {
+    const auto& P = sim_.fluid().particles();
+    const auto& mesh = sim_.fluid().mesh();
+    std::vector<int> fragment(P.size(), -1);
+    std::copy_n(mesh.fragment.begin(), std::min(P.size(), mesh.fragment.size()), fragment.begin());
+    return tracker_.update(P.id, fragment, mesh.fragment_count);
+  }
+
+  /// Fragment statistics of the current state: t,id,particles,area,cx,cy,vx,vy, with the stable
+  /// ids of stable_fragment_ids().
+  void append_fragments(const std::vector<int>& stable) {
     const auto& fluid = sim_.fluid();
     const auto& P = fluid.particles();
     const auto& mesh = fluid.mesh();
@@ -215,9 +230,6 @@ class RunOutput {
       const double A = fluid::signed_area(a.x, a.y, b.x, b.y, c.x, c.y);
       area[f] += A, cx[f] += A * (a.x + b.x + c.x) / 3.0, cy[f] += A * (a.y + b.y + c.y) / 3.0;
     }
-    std::vector<int> fragment(P.size(), -1);
-    std::copy_n(mesh.fragment.begin(), std::min(P.size(), mesh.fragment.size()), fragment.begin());
-    const std::vector<int> stable = tracker_.update(P.id, fragment, mesh.fragment_count);
     for (std::size_t f = 0; f < nf; ++f)
       fragments_ +=
           fmt::format("{},{},{},{},{},{},{},{}\n", sim_.time(), stable[f], count[f], area[f],

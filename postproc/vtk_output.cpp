@@ -15,6 +15,7 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
+#include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataWriter.h>
@@ -90,6 +91,7 @@ void write_fluid_vtu(const std::filesystem::path& path, const FluidFrame& frame)
   require_size(frame.p.size(), n, "p", of);
   require_size(frame.free_surface.size(), n, "free_surface", of);
   require_size(frame.fragment.size(), n, "fragment", of);
+  require_size(frame.id.size(), n, "id", of);
   if (frame.triangles.size() % 3 != 0) {
     throw std::invalid_argument(fmt::format(
         "fluid frame: triangles has {} indices, not a multiple of 3", frame.triangles.size()));
@@ -131,6 +133,9 @@ void write_fluid_vtu(const std::filesystem::path& path, const FluidFrame& frame)
   free_surface->SetName("free_surface");
   vtkNew<vtkIntArray> fragment;
   fragment->SetName("fragment");
+  vtkNew<vtkTypeInt64Array> ids;
+  ids->SetName("id");
+  ids->SetNumberOfValues(static_cast<vtkIdType>(n));
   pressure->SetNumberOfValues(static_cast<vtkIdType>(n));
   free_surface->SetNumberOfValues(static_cast<vtkIdType>(n));
   fragment->SetNumberOfValues(static_cast<vtkIdType>(n));
@@ -139,12 +144,14 @@ void write_fluid_vtu(const std::filesystem::path& path, const FluidFrame& frame)
     pressure->SetValue(id, frame.p[i]);
     free_surface->SetValue(id, frame.free_surface[i] != 0 ? 1 : 0);
     fragment->SetValue(id, frame.fragment[i]);
+    ids->SetValue(id, frame.id[i]);
   }
   auto* point_data = grid->GetPointData();
   point_data->AddArray(vector_array("velocity", frame.vx, frame.vy));
   point_data->AddArray(pressure);
   point_data->AddArray(free_surface);
   point_data->AddArray(fragment);
+  point_data->AddArray(ids);
 
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetInputData(grid);

@@ -17,12 +17,14 @@ struct FluidFrame {
   std::span<const double> vx, vy;              ///< node velocities, m/s
   std::span<const double> p;                   ///< node pressures, Pa
   std::span<const std::uint8_t> free_surface;  ///< nonzero on a free-surface node
-  std::span<const int> fragment;               ///< fragment index of each node, -1 for none
+  std::span<const int> fragment;               ///< stable fragment id of each node, -1 for none
   std::span<const int> triangles;              ///< 3 node indices per triangle, in [0, x.size())
+  std::span<const std::int64_t> id;            ///< persistent particle id, -1 for a wall node
 };
 
 /// Writes `frame` to `path` (.vtu, binary appended, zlib) atomically: points (x, y, 0), triangle
-/// cells, point data "velocity" (vx, vy, 0) m/s, "pressure" Pa, "free_surface" 0/1, "fragment".
+/// cells, point data "velocity" (vx, vy, 0) m/s, "pressure" Pa, "free_surface" 0/1, "fragment"
+/// and "id".
 /// Throws std::invalid_argument naming the array on a size or index mismatch, and
 /// std::runtime_error naming the path when the file cannot be written.
 void write_fluid_vtu(const std::filesystem::path& path, const FluidFrame& frame);

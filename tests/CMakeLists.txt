@@ -46,3 +46,7 @@ endif()
 if(TARGET test_render)
   target_link_libraries(test_render PRIVATE VTK::IOImage VTK::CommonCore VTK::CommonDataModel)
 endif()
+# test_case_fragment_ids reads the run's .vtu files back with VTK's reader.
+if(TARGET test_case_fragment_ids)
+  target_link_libraries(test_case_fragment_ids PRIVATE VTK::IOXML VTK::CommonDataModel)
+endif()

@@ -64,7 +64,8 @@ struct SquareFrame {
   std::vector<std::uint8_t> free_surface{1, 0, 4, 0};  // any nonzero means "on the surface"
   std::vector<int> fragment{0, 0, 1, -1};
   std::vector<int> triangles{0, 1, 2, 0, 2, 3};
-  FluidFrame frame() const { return {x, y, vx, vy, p, free_surface, fragment, triangles}; }
+  std::vector<std::int64_t> id{7, 3, 9000000000, -1};  // particle ids; -1: a wall node
+  FluidFrame frame() const { return {x, y, vx, vy, p, free_surface, fragment, triangles, id}; }
 };
 
 }  // namespace
@@ -176,6 +177,13 @@ TEST_F(PostprocTest, FluidVtuReadsBack) {
   auto* fragment = pd->GetArray("fragment");
   ASSERT_NE(fragment, nullptr);
   EXPECT_EQ(fragment->GetTuple1(3), -1.0);
+  EXPECT_EQ(fragment->GetTuple1(2), 1.0);
+  // Reference: the ids as given, 64-bit (9e9 does not fit in 32 bits), -1 on the wall node.
+  auto* id = pd->GetArray("id");
+  ASSERT_NE(id, nullptr);
+  EXPECT_EQ(id->GetDataTypeSize(), 8);
+  EXPECT_EQ(id->GetTuple1(2), 9.0e9);
+  EXPECT_EQ(id->GetTuple1(3), -1.0);
   EXPECT_EQ(listing(), std::vector<std::string>{"fluid_000001.vtu"});
 }
 
@@ -187,6 +195,9 @@ TEST_F(PostprocTest, FluidVtuRejectsBadInput) {
   EXPECT_THROW(write_fluid_vtu(dir_ / "bad.vtu", sq.frame()), std::invalid_argument);
   sq = SquareFrame{};
   sq.p.pop_back();
+  EXPECT_THROW(write_fluid_vtu(dir_ / "bad.vtu", sq.frame()), std::invalid_argument);
+  sq = SquareFrame{};
+  sq.id.pop_back();
   EXPECT_THROW(write_fluid_vtu(dir_ / "bad.vtu", sq.frame()), std::invalid_argument);
   EXPECT_TRUE(listing().empty());
 }
