@@ -32,4 +32,3 @@ target_link_libraries(gannet_cases PUBLIC gannet_coupling gannet_postproc tomlpl
 # The gannet program: run, render, and validate (gannet_validation, validation/CMakeLists.txt).
 add_executable(gannet main.cpp)
 target_link_libraries(gannet PRIVATE gannet_cases gannet_validation CLI11::CLI11 gannet_warnings)
-target_compile_definitions(gannet PRIVATE GANNET_VERSION="${PROJECT_VERSION}")

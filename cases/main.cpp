@@ -14,14 +14,13 @@
 #include "cases/default_case.hpp"
 #include "cases/runner.hpp"
 #include "common/error.hpp"
+#include "common/version.hpp"
 #include "postproc/render.hpp"
 #include "validation/validate.hpp"
 
 namespace {
 
 using namespace gannet;
-
-constexpr const char* kVersion = GANNET_VERSION;  // project(VERSION) in CMakeLists.txt
 
 // ---------------------------------------------------------------------------------------------
 // gannet run [CASE.toml] [--set PATH=VALUE]... [--out DIR]
@@ -206,7 +205,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "gannet: PFEM simulation of soft bodies (a bird, modelled as water) striking "
       "aircraft structures, in 2D"};
-  app.set_version_flag("--version", fmt::format("gannet {}", kVersion));
+  app.set_version_flag("--version", version_line());
   app.require_subcommand(1);
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return fmt::format("gannet: error: {}\nRun with --help for more information.\n", e.what());

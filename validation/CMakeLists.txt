@@ -9,7 +9,7 @@ target_link_libraries(gannet_validation PUBLIC gannet_cases PRIVATE gannet_warni
 # The jet, bird and gate cases it runs and the planar-jet and gate-tip references it compares
 # with are compiled in, like the default case, so that it runs from any folder. Its plot scripts
 # stay in the source tree (validation/plots/; GANNET_PLOTS_DIR overrides at run time). The git
-# commit for its report is read at every build (validation/commit.cmake).
+# commit for its report is common/version.hpp's.
 set(GANNET_VALIDATE_INPUTS ${PROJECT_SOURCE_DIR}/cases/jet_plate.toml
   ${PROJECT_SOURCE_DIR}/cases/bird_plate_hemi.toml
   ${PROJECT_SOURCE_DIR}/cases/bird_plate_flat.toml
@@ -25,11 +25,3 @@ file(READ ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv GANNE
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv GANNET_VALIDATE_GATE_TIP_TEXT)
 set(GANNET_VALIDATE_PLOTS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/plots)
 configure_file(build.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/validation/build.hpp @ONLY)
-set(GANNET_VALIDATE_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/validation/commit.hpp)
-add_custom_target(gannet_validate_commit
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${GANNET_VALIDATE_COMMIT_HEADER}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/commit.cmake
-  BYPRODUCTS ${GANNET_VALIDATE_COMMIT_HEADER}
-  COMMENT "Reading the git commit for gannet validate"
-  VERBATIM)
-add_dependencies(gannet_validation gannet_validate_commit)

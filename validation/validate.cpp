@@ -13,7 +13,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
-#include "validation/commit.hpp"
+#include "common/version.hpp"
 #include "validation/plan.hpp"
 #include "validation/plots.hpp"
 #include "validation/report.hpp"
@@ -216,8 +216,8 @@ int validate(const ValidateOptions& options) {
 
   Report report;
   report.command = options.command;
-  report.commit = fmt::format("{}{}", kGitCommit,
-                              kGitLocalChanges ? ", with local changes (the work tree differed "
+  report.commit = fmt::format("{}{}", git_commit(),
+                              git_local_changes() ? ", with local changes (the work tree differed "
                                                  "from it when gannet was built)"
                                                : "");
   report.date = utc_now();

@@ -1,6 +1,7 @@
-# Writes OUT, a header with the git commit of SOURCE_DIR, for `gannet validate`'s report. Run at
-# every build (validation/CMakeLists.txt); OUT is rewritten only when its text changes, so that only
-# validation/validate.cpp recompiles after a commit. Read-only git commands only.
+# Writes OUT, a header with the git commit of SOURCE_DIR, for `gannet --version`, the runs'
+# case.resolved.toml and `gannet validate`'s report. Run at every build (common/CMakeLists.txt);
+# OUT is rewritten only when its text changes, so that only common/version.cpp recompiles after a
+# commit. Read-only git commands only.
 set(commit "unknown (not a git checkout)")
 set(changes false)
 find_package(Git QUIET)
@@ -18,12 +19,12 @@ if(GIT_FOUND)
   endif()
 endif()
 string(CONCAT text "#pragma once\n// Generated at build time by validation/commit.cmake.\n"
-  "namespace gannet::validation {\n"
+  "namespace gannet::build {\n"
   "/// The git commit gannet was built from.\n"
   "inline constexpr const char* kGitCommit = \"${commit}\";\n"
   "/// Whether tracked files differed from that commit when it was built.\n"
   "inline constexpr bool kGitLocalChanges = ${changes};\n"
-  "}  // namespace gannet::validation\n")
+  "}  // namespace gannet::build\n")
 set(old "")
 if(EXISTS "${OUT}")
   file(READ "${OUT}" old)

@@ -1,0 +1,20 @@
+#include "common/version.hpp"
+
+#include <fmt/format.h>
+
+#include "common/commit.hpp"  // generated at every build by cmake/commit.cmake
+
+namespace gannet {
+
+const char* version() { return GANNET_VERSION; }
+
+const char* git_commit() { return build::kGitCommit; }
+
+bool git_local_changes() { return build::kGitLocalChanges; }
+
+std::string version_line() {
+  return fmt::format("gannet {}, commit {}{}", version(), git_commit(),
+                     git_local_changes() ? ", with local changes" : "");
+}
+
+}  // namespace gannet
