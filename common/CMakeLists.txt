@@ -1,4 +1,4 @@
-add_library(gannet_common STATIC error.cpp atomic_file.cpp subprocess.cpp version.cpp)
+add_library(gannet_common STATIC error.cpp atomic_file.cpp subprocess.cpp jobs.cpp version.cpp)
 target_include_directories(gannet_common PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(gannet_common PUBLIC fmt::fmt PRIVATE gannet_warnings)

@@ -12,7 +12,7 @@
 #include "cases/case_def.hpp"
 #include "common/vec2.hpp"
 #include "validation/metrics.hpp"
-#include "validation/runner.hpp"
+#include "common/jobs.hpp"
 
 namespace gannet::validation {
 

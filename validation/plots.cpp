@@ -12,7 +12,7 @@
 
 #include "validation/build.hpp"
 #include "validation/format.hpp"
-#include "validation/runner.hpp"
+#include "common/jobs.hpp"
 
 namespace gannet::validation {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 
 #include "common/error.hpp"
-#include "validation/runner.hpp"
+#include "common/jobs.hpp"
 
 namespace gannet::validation {
 

@@ -17,7 +17,7 @@
 #include "validation/plan.hpp"
 #include "validation/plots.hpp"
 #include "validation/report.hpp"
-#include "validation/runner.hpp"
+#include "common/jobs.hpp"
 #include "validation/studies.hpp"
 
 namespace gannet::validation {
@@ -197,7 +197,7 @@ int validate(const ValidateOptions& options) {
   std::fprintf(stderr, "gannet validate: %s%zu runs for %s, %u at a time, into %s\n",
                options.quick ? "--quick: " : "", job_list.size(),
                fmt::format("{}", fmt::join(studies, ", ")).c_str(), jobs, out.string().c_str());
-  const std::vector<JobResult> results = run_jobs(options.program, job_list, jobs, stderr);
+  const std::vector<JobResult> results = run_jobs(options.program, job_list, jobs, stderr, "gannet validate");
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     plan.runs[i].result = results[i];
     read_back(plan.runs[i], out);

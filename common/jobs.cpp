@@ -1,4 +1,4 @@
-#include "validation/runner.hpp"
+#include "common/jobs.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -15,7 +15,7 @@
 
 #include "common/subprocess.hpp"
 
-namespace gannet::validation {
+namespace gannet {
 
 namespace {
 
@@ -128,7 +128,7 @@ std::string format_duration(double seconds) {
 }
 
 std::vector<JobResult> run_jobs(const std::string& program, const std::vector<Job>& jobs,
-                                unsigned parallel, std::FILE* progress) {
+                                unsigned parallel, std::FILE* progress, const std::string& label) {
   parallel = std::max(1u, parallel);
   std::vector<JobResult> results(jobs.size());
   std::vector<std::size_t> order(jobs.size());
@@ -157,7 +157,7 @@ std::vector<JobResult> run_jobs(const std::string& program, const std::vector<Jo
     const std::string eta = weight > 0.0 && elapsed > 2.0
                                 ? format_duration(elapsed * (total_weight - weight) / weight)
                                 : std::string("--");
-    return fmt::format("gannet validate: {}/{} runs done{}, {} running, {} elapsed, ETA {}", done,
+    return fmt::format("{}: {}/{} runs done{}, {} running, {} elapsed, ETA {}", label, done,
                        jobs.size(), failed ? fmt::format(" ({} failed)", failed) : "",
                        running.size(), format_duration(elapsed), eta);
   };
@@ -226,4 +226,4 @@ JobResult run_and_wait(const std::string& program, const std::vector<std::string
   return r;
 }
 
-}  // namespace gannet::validation
+}  // namespace gannet

@@ -1,14 +1,14 @@
 #pragma once
-// Child processes for `gannet validate`: each run is `gannet run ...` in a process of its own,
-// its output captured in a log file, several at a time, with a progress line. A run that fails
-// or crashes is a result, never an exception.
+// Several child processes at a time, for `gannet validate` and `gannet sweep`: each run is
+// `gannet run ...` in a process of its own (common/subprocess.hpp), its output captured in a log
+// file, with a progress line. A run that fails or crashes is a result, never an exception.
 
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-namespace gannet::validation {
+namespace gannet {
 
 /// One child process: `program args...`, with its standard output and error in `log`.
 struct Job {
@@ -32,10 +32,10 @@ struct JobResult {
 /// Runs the jobs as child processes of `program` (a path; "/proc/self/exe" for this program),
 /// at most `parallel` (>= 1) at a time, heaviest first, standard input from /dev/null. Writes a
 /// progress line (runs done / total, the ETA from the weights and from the `t = ... / ... s`
-/// progress the runs print) to `progress`, or nothing when it is nullptr. Returns one result per
-/// job, in the order of `jobs`.
+/// progress the runs print) to `progress`, or nothing when it is nullptr, starting with `label`
+/// ("gannet validate"). Returns one result per job, in the order of `jobs`.
 std::vector<JobResult> run_jobs(const std::string& program, const std::vector<Job>& jobs,
-                                unsigned parallel, std::FILE* progress);
+                                unsigned parallel, std::FILE* progress, const std::string& label);
 
 /// Runs `program args...` (program looked up in PATH when it has no '/') and waits for it; its
 /// standard output and error are appended to `log`.
@@ -49,4 +49,4 @@ double run_fraction_from_log(const std::string& log_tail);
 /// A duration for people: "42 s", "3 min 05 s", "1 h 02 min".
 std::string format_duration(double seconds);
 
-}  // namespace gannet::validation
+}  // namespace gannet
