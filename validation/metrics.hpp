@@ -1,8 +1,9 @@
 #pragma once
-// The numbers `gannet validate` measures on a run's history.csv and profiles/: first contact,
-// time means and integrals (trapezoid), RMS differences of curves, drifts, level crossings, and
-// the CSV reader that reads them back. Plain functions of plain arrays, tested on synthetic data
-// with known answers (tests/test_validate.cpp).
+// The numbers `gannet validate` measures on a run's history.csv and profiles/: RMS differences of
+// curves, drifts, level crossings, profile differences, reference series; the CSV reader, first
+// contact, means, integrals and the peak are postproc/time_series.hpp's, shared with gannet
+// sweep. Plain functions of plain arrays, tested on synthetic data with known answers
+// (tests/test_validate.cpp).
 
 #include <cstddef>
 #include <filesystem>
@@ -13,49 +14,20 @@
 #include <string_view>
 #include <vector>
 
+#include "postproc/time_series.hpp"
+
 namespace gannet::validation {
 
-/// A CSV table of numbers with a header line, read back from a run (history.csv, a profile).
-struct Table {
-  std::string source;                     ///< where it was read from, for messages
-  std::vector<std::string> columns;       ///< the header
-  std::vector<std::vector<double>> data;  ///< data[c][r]: column c, row r
-  /// The values of column `name`; throws std::out_of_range naming the column and the source.
-  const std::vector<double>& column(std::string_view name) const;
-  bool has(std::string_view name) const;
-  std::size_t rows() const { return data.empty() ? 0 : data.front().size(); }
-};
-
-/// Parses CSV text: a header line, then rows of numbers with as many fields. Lines starting with
-/// '#' and blank lines are skipped. Throws std::runtime_error naming `source` and the line.
-Table parse_table(const std::string& text, const std::string& source);
-/// Reads and parses the CSV file at `path`; throws std::runtime_error naming it.
-Table read_table(const std::filesystem::path& path);
-
-/// First contact: the first t[i] with y[i] != 0 (a probe's pressure, Pa), s; nullopt when y is
-/// zero throughout. @pre t.size() == y.size().
-std::optional<double> first_nonzero_time(std::span<const double> t, std::span<const double> y);
-
-/// The piecewise-linear interpolant of the samples (x, y) at xq. x is non-decreasing (repeated
-/// values allowed: the later sample wins). Throws std::domain_error when xq is outside
-/// [x.front(), x.back()] or there are no samples.
-double interpolate(std::span<const double> x, std::span<const double> y, double xq);
-
-/// The integral over [a, b] (a <= b, in the unit of t) of the piecewise-linear interpolant of
-/// (t, y): the trapezoid rule, with the window's ends interpolated. t is non-decreasing (a
-/// repeated time is a segment of zero length). Throws std::domain_error when [a, b] is not
-/// inside [t.front(), t.back()].
-double integrate(std::span<const double> t, std::span<const double> y, double a, double b);
-
-/// The integral of a quantity that holds over each step: sum over i >= 1 of y[i] (t[i] - t[i-1]),
-/// in the unit of y times t. A history row's force is the implicit Euler reaction of the step
-/// that ends at t[i], so this is the impulse the discrete momentum balance sees. The trapezoid
-/// rule would spread an impact spike over the neighbouring steps, and overstates it when they
-/// are longer (after a retry at dt/2). Throws std::invalid_argument when the sizes differ.
-double step_integral(std::span<const double> t, std::span<const double> y);
-
-/// The time-weighted mean of y over [a, b], a < b: integrate(t, y, a, b) / (b - a).
-double time_mean(std::span<const double> t, std::span<const double> y, double a, double b);
+using postproc::find_peak;
+using postproc::first_nonzero_time;
+using postproc::integrate;
+using postproc::interpolate;
+using postproc::parse_table;
+using postproc::Peak;
+using postproc::read_table;
+using postproc::step_integral;
+using postproc::Table;
+using postproc::time_mean;
 
 /// The RMS difference of two curves over a common window of `duration` (> 0) after their own
 /// start times: sqrt((1/duration) * integral over [0, duration] of (ya(start_a + s) -
@@ -107,17 +79,6 @@ std::map<std::string, Series> parse_series(const std::string& text, const std::s
 
 /// y less its first value; empty for empty y.
 std::vector<double> offset_from_first(std::span<const double> y);
-
-/// What find_peak found.
-struct Peak {
-  double value = 0.0;     ///< the largest y
-  double t = 0.0;         ///< its time (the first, when it is reached more than once)
-  std::size_t index = 0;  ///< its sample
-};
-
-/// The largest sample of y and its time. Throws std::invalid_argument when there are no
-/// samples or t and y differ in size.
-Peak find_peak(std::span<const double> t, std::span<const double> y);
 
 /// What rms_at_samples found.
 struct SampledRms {
