@@ -7,12 +7,15 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cases/case_reader.hpp"
 #include "cases/default_case.hpp"
 #include "cases/runner.hpp"
+#include "cases/sweep.hpp"
 #include "common/error.hpp"
 #include "common/version.hpp"
 #include "postproc/render.hpp"
@@ -199,6 +202,105 @@ int validate_command(const ValidateCliOptions& opt, int argc, char** argv) {
   return validation::validate(vo);
 }
 
+// ---------------------------------------------------------------------------------------------
+// gannet sweep [CASE.toml | DIR] [--set PATH=VALUE]... [--vary PATH=V1,V2,...]... [--jobs N]
+//              [--out DIR] [--slurm] [--task K] [--gather]
+
+struct SweepCliOptions {
+  std::string source;  // a case file (a new sweep, with --vary), or a sweep's folder
+  std::vector<std::string> overrides, vary;
+  std::string out_dir;
+  unsigned jobs = 0;  // 0: the number of cores
+  bool slurm = false, gather = false;
+  std::optional<std::size_t> task;
+};
+
+CLI::App* setup_sweep(CLI::App& app, SweepCliOptions& opt) {
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Run a parameter study: every combination of the --vary values, one run each");
+  sweep
+      ->add_option("source", opt.source,
+                   "With --vary: the case file (the built-in default case without one). "
+                   "Without: the folder of a sweep, to resume, run one --task or --gather")
+      ->type_name("CASE.toml|DIR");
+  sweep->add_option("--set", opt.overrides, "Override a value of the case for every point")
+      ->type_name("PATH=VALUE")
+      ->allow_extra_args(false);
+  sweep
+      ->add_option("--vary", opt.vary,
+                   "A value to vary and its values, TOML each, split at the commas outside "
+                   "brackets: --vary 'body.bird.velocity=[0,-50],[0,-100]'. Repeatable: the "
+                   "points are every combination")
+      ->type_name("PATH=V1,V2,...")
+      ->allow_extra_args(false);
+  sweep->add_option("--out", opt.out_dir, "The sweep's folder, created if needed (with --vary)")
+      ->type_name("DIR");
+  sweep->add_option("--jobs", opt.jobs, "Points at a time (default: the number of cores)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  sweep->add_flag("--slurm", opt.slurm,
+                  "Write DIR/slurm/ (a job array of one task per point, and the gather after "
+                  "it) instead of running");
+  sweep->add_option("--task", opt.task, "Run point K (0-based: $SLURM_ARRAY_TASK_ID) of DIR")
+      ->type_name("K");
+  sweep->add_flag("--gather", opt.gather, "Write DIR/sweep.csv from the points run so far");
+  sweep->footer(
+      "Each point is `gannet run CASE --set ... --out DIR/<point>`, its log in "
+      "DIR/<point>/log.txt. DIR/sweep.csv has one row per point: its values, its status and exit "
+      "code, the peak and plateau pressure at each probe, the impulse on each target, the final "
+      "fragments, the momentum balance and the wall time (docs/sweeps.md).\n"
+      "\n"
+      "Exit codes:\n"
+      "  0  every point ran and exited 0\n"
+      "  1  a point failed or has not run (sweep.csv says which); with --task, the run's code\n"
+      "  2  bad input: a wrong --vary or --set, a folder that holds another sweep; nothing is run\n"
+      "\n"
+      "Examples:\n"
+      "  gannet sweep cases/bird_plate_hemi.toml --vary 'body.bird.velocity=[0,-50],[0,-100]' "
+      "--jobs 2 --out speeds\n"
+      "  gannet sweep speeds                    resume: runs the failed and missing points\n"
+      "  gannet sweep CASE --vary ... --out DIR --slurm && DIR/slurm/submit.sh\n"
+      "  gannet sweep DIR --task 3              one point, as a Slurm array task does");
+  return sweep;
+}
+
+int sweep_command(const SweepCliOptions& opt) {
+  cases::SweepRunOptions ro;
+  ro.jobs = opt.jobs ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const SourceLocation where{"gannet sweep", 0};
+  std::filesystem::path dir;
+  if (!opt.vary.empty()) {
+    if (opt.out_dir.empty())
+      throw InputError(where, "", "a new sweep needs --out DIR", "Add --out DIR");
+    if (opt.task || opt.gather)
+      throw InputError(where, "", "--task and --gather take a sweep's folder, not --vary",
+                       "Run gannet sweep DIR --task K or gannet sweep DIR --gather");
+    dir = opt.out_dir;
+    cases::create_sweep(dir, {opt.source, opt.overrides, opt.vary});
+  } else {
+    if (opt.source.empty() || !opt.overrides.empty() || !opt.out_dir.empty())
+      throw InputError(where, "", "give a case and --vary for a new sweep, or the folder of one",
+                       "gannet sweep CASE --vary PATH=V1,V2,... --out DIR, or gannet sweep DIR");
+    dir = opt.source;
+  }
+  const cases::Sweep sweep = cases::read_sweep(dir);
+  if (opt.slurm) {
+    const auto submit = cases::write_slurm(dir, sweep, std::filesystem::canonical("/proc/self/exe"),
+                                           opt.jobs ? opt.jobs : 1);
+    std::cerr << fmt::format("gannet sweep: {} points; submit them with {}\n", sweep.points.size(),
+                             submit.string());
+    return kExitSuccess;
+  }
+  if (opt.task) return cases::run_sweep_task(dir, *opt.task, ro);
+  if (opt.gather) {
+    const cases::SweepTally t = cases::gather_sweep(dir);
+    std::cerr << fmt::format("gannet sweep: {} done, {} failed, {} missing; {}\n", t.done,
+                             t.failed, t.missing, (dir / "sweep.csv").string());
+    return t.done == sweep.points.size() ? kExitSuccess : kExitFailure;
+  }
+  return cases::run_sweep(dir, ro);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -216,6 +318,8 @@ int main(int argc, char** argv) {
   const CLI::App* render = setup_render(app, render_options);
   ValidateCliOptions validate_options;
   const CLI::App* validate = setup_validate(app, validate_options);
+  SweepCliOptions sweep_options;
+  const CLI::App* sweep = setup_sweep(app, sweep_options);
 
   try {
     try {
@@ -226,6 +330,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_command(run_options);
     if (render->parsed()) return render_command(render_options);
     if (validate->parsed()) return validate_command(validate_options, argc, argv);
+    if (sweep->parsed()) return sweep_command(sweep_options);
     return kExitBadInput;
   } catch (const InputError& e) {
     std::cerr << "gannet: error: " << e.what() << "\n";
