@@ -14,6 +14,7 @@
 #include "cases/target_registry.hpp"
 #include "cases/toml_reader.hpp"
 #include "cases/toml_writer.hpp"
+#include "common/version.hpp"
 
 namespace gannet::cases {
 namespace {
@@ -326,7 +327,9 @@ CaseDef read_case_text(const std::string& text, const std::string& source,
   std::vector<TableSchema> tables = schema();
   CaseDocument doc(text, source);
   for (const std::string& o : overrides) doc.apply_override(o, tables);
-  return Reader(source, std::move(tables)).read(doc, default_name);
+  CaseDef def = Reader(source, std::move(tables)).read(doc, default_name);
+  def.overrides = overrides;
+  return def;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -499,6 +502,12 @@ CaseDef resolve_case(CaseDef def) {
     def.time.end = end;
   }
   return def;
+}
+
+std::string provenance_comment(const CaseDef& def) {
+  std::string text = fmt::format("# Run by {}\n", version_line());
+  for (const std::string& o : def.overrides) text += fmt::format("# --set {}\n", o);
+  return text;
 }
 
 std::string to_toml(const CaseDef& def) {

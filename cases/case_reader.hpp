@@ -28,6 +28,10 @@ CaseDef resolve_case(CaseDef def);
 /// outline of the built target's wall). Throws std::invalid_argument for an unknown type.
 structure::Outline target_outline(const TargetDef& target);
 
+/// Comment lines for the top of case.resolved.toml: the gannet version and commit that ran the
+/// case (common/version.hpp), then one "# --set PATH=VALUE" per override, in order.
+std::string provenance_comment(const CaseDef& def);
+
 /// The case as TOML, every value explicit: what `case.resolved.toml` holds. Reading it back with
 /// read_case_string gives the same CaseDef.
 std::string to_toml(const CaseDef& def);

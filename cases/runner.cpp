@@ -294,7 +294,7 @@ int run_case(const CaseDef& def, const fs::path& out_dir) {
         {"--out", 0}, "",
         fmt::format("cannot create the output folder '{}': {}", out_dir.string(), ec.message()),
         "Choose a writable folder with --out DIR");
-  write_file_atomically(out_dir / "case.resolved.toml", to_toml(def));
+  write_file_atomically(out_dir / "case.resolved.toml", provenance_comment(def) + to_toml(def));
 
   auto sim = build_simulation(def);
   sim->initialize();

@@ -350,6 +350,22 @@ TEST_F(CaseReader, DefaultCaseFileMatchesCompiledIn) {
             to_toml(built_in).substr(to_toml(built_in).find('\n')));
 }
 
+TEST_F(CaseReader, TheResolvedCaseRecordsTheVersionCommitAndOverrides) {
+  const std::vector<std::string> overrides{"body.jet.velocity=[0,-100]", "time.end=0.002"};
+  const CaseDef def = resolve_case(read_case_string(jet_text(), "jet_plate.toml", overrides));
+  EXPECT_EQ(def.overrides, overrides);
+  const std::string comment = provenance_comment(def);
+  EXPECT_EQ(comment.rfind("# Run by gannet ", 0), 0u) << comment;
+  EXPECT_NE(comment.find(", commit "), std::string::npos) << comment;
+  EXPECT_NE(comment.find("\n# --set body.jet.velocity=[0,-100]\n# --set time.end=0.002\n"),
+            std::string::npos)
+      << comment;
+  // Comments: case.resolved.toml still reads back as the same case.
+  const CaseDef back = read_case_string(comment + to_toml(def), "case.resolved.toml", {});
+  EXPECT_EQ(to_toml(back).substr(to_toml(back).find('\n')),
+            to_toml(def).substr(to_toml(def).find('\n')));
+}
+
 TEST_F(CaseReader, VelocityOverrideChangesDtAndEnd) {
   // At 100 m/s: dt = h/(3*100), end = (0.001 + 0.12)/100 (same references as above).
   const CaseDef def =

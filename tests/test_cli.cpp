@@ -85,10 +85,11 @@ TEST_F(Cli, HelpExitsWith0) {
 }
 
 TEST_F(Cli, VersionExitsWith0) {
-  // `gannet --version` prints the version and exits 0.
+  // `gannet --version` prints the version and the git commit, and exits 0.
   const Result r = gannet("--version");
   EXPECT_EQ(r.code, 0);
   EXPECT_TRUE(contains(r.output, "gannet "));
+  EXPECT_TRUE(contains(r.output, ", commit "));
 }
 
 TEST_F(Cli, RunHelpDocumentsOptionsAndExitCodes) {
