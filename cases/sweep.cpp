@@ -83,11 +83,9 @@ CaseDef point_case(const fs::path& dir, const Sweep& sweep, std::size_t k) {
   return resolve_case(read_case_file(dir / sweep.case_file, sweep.point_overrides(k)));
 }
 
-std::string manifest_text(const Sweep& s) {
-  std::string t = fmt::format(
-      "# gannet sweep: the sweep in this folder ({}). Each point runs `gannet run {} --set ... "
-      "--out <point>`\n# with the overrides, then its values. Written by {}.\n",
-      "docs/sweeps.md", s.case_file, version_line());
+/// DIR/sweep.toml without its header: what says whether two sweeps are the same.
+std::string manifest_body(const Sweep& s) {
+  std::string t;
   const auto str = [](const std::string& v) { return toml::value<std::string>(v); };
   const auto list = [&](const std::vector<std::string>& v) {
     std::vector<std::string> quoted;
@@ -112,6 +110,15 @@ std::string manifest_text(const Sweep& s) {
     t += fmt::format("\n[[point]]\nname = {}\nvalues = {}\n", n.str(), list(pt.values));
   }
   return t;
+}
+
+std::string manifest_text(const Sweep& s) {
+  return fmt::format(
+             "# gannet sweep: the sweep in this folder (docs/sweeps.md). Each point runs `gannet "
+             "run {} --set ... --out <point>`\n# with the overrides, then its values. Written by "
+             "{}.\n",
+             s.case_file, version_line()) +
+         manifest_body(s);
 }
 
 std::vector<std::string> string_list(const toml::node* n, const fs::path& dir, const char* what) {
@@ -293,7 +300,7 @@ Sweep create_sweep(const fs::path& dir, const SweepDef& def) {
                      "Choose a folder that you can write, with --out DIR");
   if (fs::is_regular_file(dir / kManifest, ec)) {
     const Sweep old = read_sweep(dir);
-    if (manifest_text(old) != manifest_text(sweep) || read_text(dir / old.case_file) != text)
+    if (manifest_body(old) != manifest_body(sweep) || read_text(dir / old.case_file) != text)
       throw sweep_error(dir, "the folder holds another sweep (another case, --set or --vary)",
                         "Choose another --out DIR, or run `gannet sweep DIR` to resume that one");
     return old;  // the same sweep: resumed

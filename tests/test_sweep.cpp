@@ -80,6 +80,10 @@ TEST_F(SweepEndToEnd, JobsAndSlurmTasksInAnyOrderGiveTheSameTable) {
   EXPECT_TRUE(contains(rows[0], ",plate.impulse_x,plate.impulse_y,momentum_balance,wall_s"));
   EXPECT_TRUE(contains(rows[1], "p00,\"[0,-5]\",done,0,5,"));
   EXPECT_TRUE(contains(rows[6], "p05,\"[0,-30]\",done,0,30,"));
+  // The same command again is the same sweep: nothing left to run.
+  const auto again = gannet("sweep " + sweep_args(dir_ / "local") + " --jobs 2");
+  EXPECT_EQ(again.code, 0) << again.output;
+  EXPECT_TRUE(contains(again.output, "0 to run"));
 
   // The same sweep as Slurm array tasks, out of order, then the gather step.
   const auto slurm = gannet("sweep " + sweep_args(dir_ / "slurm") + " --jobs 2 --slurm");
