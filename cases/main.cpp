@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -102,6 +103,7 @@ struct RenderCliOptions {
   std::string run_dir;
   std::string field = "pressure";
   std::size_t every = 1;
+  std::vector<double> range;  // empty: the robust default
 };
 
 CLI::App* setup_render(CLI::App& app, RenderCliOptions& opt) {
@@ -120,9 +122,17 @@ CLI::App* setup_render(CLI::App& app, RenderCliOptions& opt) {
       ->type_name("N")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  render
+      ->add_option("--range", opt.range,
+                   "The colour range, in Pa or m/s (default: pressure +-P, P the 99th percentile "
+                   "of |p| rounded up; speed 0 to its 99th percentile rounded up)")
+      ->type_name("LO,HI")
+      ->delimiter(',')
+      ->expected(2);
   render->footer(
-      "Writes RUN_DIR/render/frame_00000.png, ... (1280x720), view.json (the world-to-pixel "
-      "map), and animation.mp4 when ffmpeg is installed (else animation.gif with ImageMagick).\n"
+      "Writes RUN_DIR/render/frame_00000.png, ... (720 px high, as wide as the view needs), "
+      "view.json (the world-to-pixel map), and animation.mp4 when ffmpeg is installed (else "
+      "animation.gif with ImageMagick).\n"
       "Without DISPLAY it starts a private Xvfb (apt-get install xvfb xauth).\n"
       "\n"
       "Exit codes:\n"
@@ -131,7 +141,8 @@ CLI::App* setup_render(CLI::App& app, RenderCliOptions& opt) {
       "\n"
       "Examples:\n"
       "  gannet run --out out && gannet render out\n"
-      "  gannet render out --field velocity --every 2");
+      "  gannet render out --field velocity --every 2\n"
+      "  gannet render out --range -2e6,2e6");
   return render;
 }
 
@@ -140,6 +151,7 @@ int render_command(const RenderCliOptions& opt) {
   ro.run_dir = opt.run_dir;
   ro.field = postproc::parse_render_field(opt.field);
   ro.every = opt.every;
+  if (!opt.range.empty()) ro.range = std::array<double, 2>{opt.range[0], opt.range[1]};
   const postproc::RenderResult r = postproc::render_run(ro);
   std::cerr << fmt::format("gannet: {} frame(s) in {}{}\n", r.frames,
                            (std::filesystem::path(opt.run_dir) / "render").string(),

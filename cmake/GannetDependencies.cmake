@@ -26,7 +26,7 @@ if(NOT TARGET MPI::MPI_C)
   find_package(MPI QUIET COMPONENTS C)
 endif()
 find_package(VTK 9.1 QUIET COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingCore
-  RenderingOpenGL2 InteractionStyle RenderingFreeType RenderingAnnotation FiltersGeometry)
+  RenderingOpenGL2 InteractionStyle RenderingFreeType RenderingAnnotation FiltersGeometry CommonColor)
 gannet_require(VTK_FOUND "VTK 9.1" libvtk9-dev)
 find_package(tomlplusplus 3 QUIET)
 gannet_require(tomlplusplus_FOUND "toml++ 3" libtomlplusplus-dev)

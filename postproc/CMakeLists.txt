@@ -5,5 +5,5 @@ add_library(gannet_postproc STATIC ${GANNET_POSTPROC_SOURCES})
 target_link_libraries(gannet_postproc PUBLIC gannet_common
   PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMisc VTK::IOXML
   VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType
-  VTK::RenderingAnnotation VTK::FiltersGeometry gannet_warnings)
+  VTK::RenderingAnnotation VTK::FiltersGeometry VTK::CommonColor gannet_warnings)
 vtk_module_autoinit(TARGETS gannet_postproc MODULES ${VTK_LIBRARIES})

@@ -4,13 +4,19 @@
 #include "postproc/render.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <vtkActor.h>
 #include <vtkActor2D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkColorSeries.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkDataSetMapper.h>
 #include <vtkDoubleArray.h>
+#include <vtkIdList.h>
+#include <vtkIntArray.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
@@ -27,6 +33,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkVariant.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkWindowToImageFilter.h>
 #include <vtkXMLPolyDataReader.h>
@@ -39,6 +46,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -147,48 +155,215 @@ const char* field_array(RenderField f) {
   return "pressure";
 }
 
-std::string field_title(RenderField f) {
-  switch (f) {
-    case RenderField::kPressure:
-      return "pressure [Pa]";
-    case RenderField::kVelocity:
-      return "velocity [m/s]";  // its magnitude
-    case RenderField::kFragment:
-      return "fragment id [-]";
-  }
-  return {};
-}
+/// A fluid file read back, with what the renderer needs of it.
+struct FluidData {
+  vtkSmartPointer<vtkUnstructuredGrid> grid;
+  std::vector<char> particle;  ///< per node: a fluid particle (not a wall node)
+  std::vector<int> fragment;   ///< per node: its stable fragment id, -1 for none
+  std::vector<double> value;   ///< per node: p (Pa) or |u| (m/s); empty for fragments
+};
 
-vtkSmartPointer<vtkUnstructuredGrid> read_fluid(const fs::path& file, RenderField field) {
+FluidData read_fluid(const fs::path& file, RenderField field) {
   vtkNew<vtkXMLUnstructuredGridReader> reader;
   reader->SetFileName(file.c_str());
   reader->Update();
-  vtkSmartPointer<vtkUnstructuredGrid> grid = reader->GetOutput();
+  FluidData d;
+  d.grid = reader->GetOutput();
   const std::string fix = "Re-run the case to rewrite its output, or pick another run folder";
-  if (grid == nullptr) throw InputError({file.string(), 0}, "", "cannot read the fluid file", fix);
-  if (grid->GetNumberOfPoints() == 0) return grid;
-  vtkDataArray* a = grid->GetPointData()->GetArray(field_array(field));
-  if (a == nullptr)
-    throw InputError({file.string(), 0}, "",
-                     fmt::format("the fluid file has no point array '{}'", field_array(field)),
-                     fix);
-  vtkNew<vtkDoubleArray> s;
-  s->SetName(kScalarName);
-  s->SetNumberOfTuples(a->GetNumberOfTuples());
-  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i) {
-    double v = a->GetComponent(i, 0);
+  if (d.grid == nullptr)
+    throw InputError({file.string(), 0}, "", "cannot read the fluid file", fix);
+  const vtkIdType n = d.grid->GetNumberOfPoints();
+  if (n == 0) return d;
+  vtkPointData* pd = d.grid->GetPointData();
+  vtkDataArray* fragment = pd->GetArray("fragment");
+  vtkDataArray* id = pd->GetArray("id");  // absent from files older than the particle ids
+  vtkDataArray* a = field == RenderField::kFragment ? fragment : pd->GetArray(field_array(field));
+  if (a == nullptr || fragment == nullptr)
+    throw InputError(
+        {file.string(), 0}, "",
+        fmt::format("the fluid file has no point array '{}'", a ? "fragment" : field_array(field)),
+        fix);
+  d.particle.resize(static_cast<std::size_t>(n));
+  d.fragment.resize(static_cast<std::size_t>(n));
+  if (field != RenderField::kFragment) d.value.resize(static_cast<std::size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    d.fragment[k] = static_cast<int>(fragment->GetTuple1(i));
+    d.particle[k] = id ? id->GetTuple1(i) >= 0.0 : d.fragment[k] >= 0;
+    if (field == RenderField::kPressure) d.value[k] = a->GetComponent(i, 0);
     if (field == RenderField::kVelocity) {
       double m2 = 0.0;
       for (int c = 0; c < a->GetNumberOfComponents(); ++c)
         m2 += a->GetComponent(i, c) * a->GetComponent(i, c);
-      v = std::sqrt(m2);
+      d.value[k] = std::sqrt(m2);
     }
-    s->SetValue(i, v);
   }
-  grid->GetPointData()->AddArray(s);
-  return grid;
+  return d;
 }
 
+/// The q-quantile (q in [0, 1]) of `v` (reordered), or 0 when v is empty.
+double quantile(std::vector<double>& v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+/// The smallest of 1, 2, 2.5 and 5 x 10^k that is at least x (> 0): a tick step.
+double nice_step(double x) {
+  const double decade = std::pow(10.0, std::floor(std::log10(x)));
+  for (const double m : {1.0, 2.0, 2.5, 5.0})
+    if (m * decade >= x * (1.0 - 1e-9)) return m * decade;
+  return 10.0 * decade;
+}
+
+/// The colour range and its ticks, in the unit shown (Pa, kPa, MPa or m/s).
+struct Scale {
+  double lo = 0.0, hi = 1.0;   ///< the range, SI (Pa or m/s)
+  double unit = 1.0;           ///< SI per shown unit (1e6 for MPa)
+  std::string title;           ///< "pressure [MPa]"
+  std::vector<double> ticks;   ///< in the shown unit
+};
+
+Scale make_scale(RenderField field, std::optional<std::array<double, 2>> range, double robust) {
+  Scale s;
+  double step = 0.0;
+  if (range) {
+    s.lo = (*range)[0], s.hi = (*range)[1];
+    step = nice_step((s.hi - s.lo) / 5.0);
+  } else if (field == RenderField::kPressure) {
+    // +-P: about three round steps either side of 0, P a whole number of them.
+    robust = robust > 0.0 ? robust : 1.0;
+    step = nice_step(robust / 3.0);
+    s.hi = step * std::ceil(robust / step * (1.0 - 1e-9));
+    s.lo = -s.hi;
+  } else {
+    robust = robust > 0.0 ? robust : 1.0;
+    step = nice_step(robust / 4.0);
+    s.lo = 0.0, s.hi = step * std::ceil(robust / step * (1.0 - 1e-9));
+  }
+  const double big = std::max(std::abs(s.lo), std::abs(s.hi));
+  if (field == RenderField::kPressure) {
+    s.unit = big >= 1e6 ? 1e6 : big >= 1e3 ? 1e3 : 1.0;
+    s.title = fmt::format("pressure [{}]", s.unit == 1e6 ? "MPa" : s.unit == 1e3 ? "kPa" : "Pa");
+  } else {
+    s.title = "speed [m/s]";
+  }
+  for (double t = step * std::ceil(s.lo / step - 1e-9); t <= s.hi + 1e-9 * step; t += step)
+    s.ticks.push_back((std::abs(t) < 1e-9 * step ? 0.0 : t) / s.unit);
+  return s;
+}
+
+/// A lookup table of 256 colours over [lo, hi] from VTK's colour functions: pressure on the
+/// diverging cool-warm map (Moreland 2009; ParaView's "Cool to Warm" end points, interpolated
+/// by vtkColorTransferFunction's diverging colour space) with its neutral grey at 0; speed on
+/// ColorBrewer's sequential blue-purple (vtkColorSeries), interpolated in CIE Lab, without its
+/// near-white first class, which would vanish on the white background.
+vtkSmartPointer<vtkLookupTable> continuous_table(RenderField field, double lo, double hi) {
+  vtkNew<vtkColorTransferFunction> ctf;
+  if (field == RenderField::kPressure) {
+    ctf->SetColorSpaceToDiverging();
+    const double cool[3] = {0.230, 0.299, 0.754}, warm[3] = {0.706, 0.016, 0.150};
+    if (lo < 0.0 && hi > 0.0) {
+      const double m = std::max(-lo, hi);  // the same colour for the same |p| on both sides
+      ctf->AddRGBPoint(-m, cool[0], cool[1], cool[2]);
+      ctf->AddRGBPoint(m, warm[0], warm[1], warm[2]);
+    } else {
+      ctf->AddRGBPoint(lo, cool[0], cool[1], cool[2]);
+      ctf->AddRGBPoint(hi, warm[0], warm[1], warm[2]);
+    }
+  } else {
+    vtkNew<vtkColorSeries> series;
+    series->SetColorScheme(vtkColorSeries::BREWER_SEQUENTIAL_BLUE_PURPLE_9);
+    ctf->SetColorSpaceToLab();
+    const int first = 1, last = series->GetNumberOfColors() - 1;
+    for (int k = first; k <= last; ++k) {
+      const vtkColor3ub c = series->GetColor(k);
+      ctf->AddRGBPoint(lo + (hi - lo) * (k - first) / double(last - first), c.GetRed() / 255.0,
+                       c.GetGreen() / 255.0, c.GetBlue() / 255.0);
+    }
+  }
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  lut->SetNumberOfTableValues(256);
+  lut->SetTableRange(lo, hi);
+  for (int k = 0; k < 256; ++k) {
+    double rgb[3];
+    ctf->GetColor(lo + (hi - lo) * k / 255.0, rgb);
+    lut->SetTableValue(k, rgb[0], rgb[1], rgb[2], 1.0);
+  }
+  return lut;
+}
+
+/// Fragments with at least this many particles in some frame get a colour of their own (a
+/// body, as the volume bookkeeping counts one: docs/design.md); smaller ones are grey.
+constexpr int kBodyParticles = 30;
+
+/// A categorical table: one ColorBrewer "Dark2" colour (vtkColorSeries) per stable id of
+/// `bodies`, in id order, the same in every frame; every other id maps to the NaN colour, grey.
+vtkSmartPointer<vtkLookupTable> fragment_table(const std::vector<int>& bodies) {
+  vtkNew<vtkColorSeries> series;
+  series->SetColorScheme(vtkColorSeries::BREWER_QUALITATIVE_DARK2);
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  lut->IndexedLookupOn();
+  lut->SetNumberOfTableValues(std::max<vtkIdType>(1, static_cast<vtkIdType>(bodies.size())));
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const vtkColor3ub c = series->GetColor(static_cast<int>(k) % series->GetNumberOfColors());
+    lut->SetTableValue(static_cast<vtkIdType>(k), c.GetRed() / 255.0, c.GetGreen() / 255.0,
+                       c.GetBlue() / 255.0, 1.0);
+    lut->SetAnnotation(vtkVariant(bodies[k]), std::to_string(bodies[k]));
+  }
+  lut->SetNanColor(0.62, 0.62, 0.62, 1.0);
+  return lut;
+}
+
+/// The fluid's triangles' outline: the edges that belong to one triangle only.
+vtkSmartPointer<vtkPolyData> boundary_edges(vtkUnstructuredGrid* grid) {
+  std::map<std::pair<vtkIdType, vtkIdType>, int> uses;
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {
+    grid->GetCellPoints(c, ids);
+    const vtkIdType m = ids->GetNumberOfIds();
+    for (vtkIdType k = 0; k < m; ++k) {
+      const vtkIdType a = ids->GetId(k), b = ids->GetId((k + 1) % m);
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  vtkNew<vtkCellArray> lines;
+  for (const auto& [edge, count] : uses)
+    if (count == 1) {
+      const vtkIdType e[2] = {edge.first, edge.second};
+      lines->InsertNextCell(2, e);
+    }
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(grid->GetPoints());
+  poly->SetLines(lines);
+  return poly;
+}
+
+/// The grid with its colouring: point scalars in the shown unit, or for fragments, cell scalars
+/// (a triangle's fragment is that of its fluid nodes), so that no colour blends across a wall.
+void set_colouring(const FluidData& d, RenderField field, double unit) {
+  if (field == RenderField::kFragment) {
+    vtkNew<vtkIntArray> s;
+    s->SetName(kScalarName);
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType c = 0; c < d.grid->GetNumberOfCells(); ++c) {
+      d.grid->GetCellPoints(c, ids);
+      int f = -1;
+      for (vtkIdType k = 0; k < ids->GetNumberOfIds() && f < 0; ++k)
+        f = d.fragment[static_cast<std::size_t>(ids->GetId(k))];
+      s->InsertNextValue(f);
+    }
+    d.grid->GetCellData()->AddArray(s);
+    return;
+  }
+  vtkNew<vtkDoubleArray> s;
+  s->SetName(kScalarName);
+  s->SetNumberOfTuples(static_cast<vtkIdType>(d.value.size()));
+  for (std::size_t k = 0; k < d.value.size(); ++k)
+    s->SetValue(static_cast<vtkIdType>(k), d.value[k] / unit);
+  d.grid->GetPointData()->AddArray(s);
+}
 vtkSmartPointer<vtkPolyData> read_targets(const fs::path& file) {
   vtkNew<vtkXMLPolyDataReader> reader;
   reader->SetFileName(file.c_str());
@@ -213,18 +388,6 @@ long nearest(const std::vector<PvdEntry>& series, double t) {
   }
   return best;
 }
-
-struct Box {
-  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-  void add(const double b[6]) {
-    if (!(b[0] <= b[1])) return;  // empty data set
-    x0 = std::min(x0, b[0]);
-    x1 = std::max(x1, b[1]);
-    y0 = std::min(y0, b[2]);
-    y1 = std::max(y1, b[3]);
-  }
-  bool empty() const { return !(x0 <= x1); }
-};
 
 /// Runs `argv` (argv[0] a full path) with stdin from /dev/null and waits for it; returns its exit
 /// status, or -1 when it did not exit normally. Throws SubprocessError when it cannot be started.
@@ -275,6 +438,11 @@ RenderResult render_run(const RenderOptions& opt) {
       throw InputError({pvd.string(), 0}, "",
                        fmt::format("fluid.pvd lists '{}', which does not exist", e.file.string()),
                        "Re-run the case into this folder to rewrite its output");
+  if (opt.range && !((*opt.range)[0] < (*opt.range)[1]))
+    throw InputError({"--range", 0}, "",
+                     fmt::format("the range [{:g}, {:g}] is empty", (*opt.range)[0],
+                                 (*opt.range)[1]),
+                     "Give LO,HI with LO < HI, in Pa for pressure and m/s for velocity");
   std::vector<PvdEntry> targets;
   if (fs::is_regular_file(run / "targets.pvd", ec)) {
     for (auto& e : read_pvd(run / "targets.pvd"))
@@ -284,43 +452,48 @@ RenderResult render_run(const RenderOptions& opt) {
       run / "case.resolved.toml", fs::absolute(run).lexically_normal().filename().string());
   const std::size_t every = std::max<std::size_t>(opt.every, 1);
 
-  // Pass 1: the bounds over all frames (fluid and targets) and the colour range.
-  Box box;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& e : fluid) {
-    const auto grid = read_fluid(e.file, opt.field);
-    if (grid->GetNumberOfPoints() == 0) continue;
-    double b[6];
-    grid->GetBounds(b);
-    box.add(b);
-    double r[2];
-    grid->GetPointData()->GetArray(kScalarName)->GetRange(r);
-    if (std::isfinite(r[0])) lo = std::min(lo, r[0]);
-    if (std::isfinite(r[1])) hi = std::max(hi, r[1]);
+  // Pass 1, over the frames to render: where the fluid's particles are, the field's magnitudes
+  // for the robust range, and each fragment's largest particle count.
+  std::vector<double> xs, ys, magnitudes;
+  std::map<int, int> largest;  // stable id -> its most particles in a frame
+  for (std::size_t i = 0; i < fluid.size(); i += every) {
+    const FluidData d = read_fluid(fluid[i].file, opt.field);
+    std::map<int, int> count;
+    for (vtkIdType k = 0; k < d.grid->GetNumberOfPoints(); ++k) {
+      const auto j = static_cast<std::size_t>(k);
+      if (!d.particle[j]) continue;
+      double x[3];
+      d.grid->GetPoint(k, x);
+      xs.push_back(x[0]), ys.push_back(x[1]);
+      if (!d.value.empty() && std::isfinite(d.value[j])) magnitudes.push_back(std::abs(d.value[j]));
+      if (d.fragment[j] >= 0) ++count[d.fragment[j]];
+    }
+    for (const auto& [id, n] : count) largest[id] = std::max(largest[id], n);
   }
-  for (const auto& e : targets) {
-    double b[6];
-    read_targets(e.file)->GetBounds(b);
-    box.add(b);
-  }
-  if (box.empty())
+  if (xs.empty())
     throw InputError({pvd.string(), 0}, "", "every frame of fluid.pvd is empty",
-                     "Render a run whose fluid has nodes");
-  if (!(lo <= hi)) lo = hi = 0.0;
-  if (hi - lo <= 1e-12 * std::max(1.0, std::abs(hi))) {  // a flat field: give the bar a span
-    const double pad =
-        opt.field == RenderField::kFragment ? 0.5 : std::max(1.0, std::abs(hi) * 0.05);
-    lo -= pad;
-    hi += pad;
-  }
+                     "Render a run whose fluid has particles");
+  const Scale scale_bar = make_scale(opt.field, opt.range, quantile(magnitudes, 0.99));
+  std::vector<int> bodies;
+  for (const auto& [id, n] : largest)
+    if (n >= kBodyParticles) bodies.push_back(id);
 
-  // The world-to-pixel map: the union box fitted into the plot area, aspect kept.
-  const int W = opt.width, H = opt.height;
-  const double left = 60, right = 250, top = 90, bottom = 100;  // px kept for text and the bars
-  const double plot_w = W - left - right, plot_h = H - top - bottom;
-  const double dx = std::max(box.x1 - box.x0, 1e-9), dy = std::max(box.y1 - box.y0, 1e-9);
+  // The view: where the fluid is over the frames, stray drops left out, and a margin.
+  double x0 = quantile(xs, 0.002), x1 = quantile(xs, 0.998);
+  double y0 = quantile(ys, 0.002), y1 = quantile(ys, 0.998);
+  const double margin = 0.08 * std::max({x1 - x0, y1 - y0, 1e-6});
+  x0 -= margin, x1 += margin, y0 -= margin, y1 += margin;
+  const int H = std::max(240, opt.height / 2 * 2);
+  const double left = 40, right = opt.field == RenderField::kFragment ? 200 : 190, top = 86,
+               bottom = 74;  // px kept for the text, the colour bar or legend, the scale bar
+  const double plot_h = H - top - bottom;
+  const double dx = x1 - x0, dy = y1 - y0;
+  const int W = opt.width > 0 ? std::max(2, opt.width / 2 * 2)
+                              : 2 * static_cast<int>(std::lround(std::clamp(
+                                        0.5 * (left + right + plot_h * dx / dy), 320.0, 800.0)));
+  const double plot_w = W - left - right;
   const double scale = std::min(plot_w / dx, plot_h / dy);  // px per m
-  const double cx = 0.5 * (box.x0 + box.x1), cy = 0.5 * (box.y0 + box.y1);
+  const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
   const double origin_col = left + 0.5 * plot_w - scale * cx;
   const double origin_row = top + 0.5 * plot_h + scale * cy;  // rows counted from the top
 
@@ -335,49 +508,74 @@ RenderResult render_run(const RenderOptions& opt) {
                   "  \"origin_px\": [{:.17g}, {:.17g}],\n"
                   "  \"mapping\": \"column = origin_px[0] + scale * x; row from top = origin_px[1] "
                   "- scale * y\",\n"
-                  "  \"field\": \"{}\",\n  \"range\": [{:.17g}, {:.17g}]\n}}\n",
-                  W, H, scale, origin_col, origin_row, field_array(opt.field), lo, hi));
+                  "  \"field\": \"{}\",\n  \"range\": [{:.17g}, {:.17g}],\n"
+                  "  \"fragments_coloured\": [{}]\n}}\n",
+                  W, H, scale, origin_col, origin_row, field_array(opt.field), scale_bar.lo,
+                  scale_bar.hi, fmt::join(bodies, ", ")));
 
   // The scene, built once; each frame swaps the data in.
   const ScopedDisplay display;  // before any window: VTK aborts without an X server
-  vtkNew<vtkLookupTable> lut;
-  lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high)
-  lut->SetSaturationRange(1.0, 1.0);
-  lut->SetValueRange(0.9, 0.9);
-  lut->SetNumberOfTableValues(
-      opt.field == RenderField::kFragment
-          ? std::clamp<int>(static_cast<int>(std::lround(hi - lo)) + 1, 2, 256)
-          : 256);
-  lut->SetTableRange(lo, hi);
-  lut->Build();
+  const bool categorical = opt.field == RenderField::kFragment;
+  const vtkSmartPointer<vtkLookupTable> lut =
+      categorical ? fragment_table(bodies)
+                  : continuous_table(opt.field, scale_bar.lo / scale_bar.unit,
+                                     scale_bar.hi / scale_bar.unit);
 
   vtkNew<vtkDataSetMapper> fluid_mapper;
   fluid_mapper->SetLookupTable(lut);
-  fluid_mapper->SetScalarModeToUsePointFieldData();
+  if (categorical) {
+    fluid_mapper->SetScalarModeToUseCellFieldData();
+  } else {
+    fluid_mapper->SetScalarModeToUsePointFieldData();
+    fluid_mapper->SetScalarRange(scale_bar.lo / scale_bar.unit, scale_bar.hi / scale_bar.unit);
+    fluid_mapper->SetInterpolateScalarsBeforeMapping(true);
+  }
   fluid_mapper->SelectColorArray(kScalarName);
-  fluid_mapper->SetScalarRange(lo, hi);
-  fluid_mapper->UseLookupTableScalarRangeOff();
+  fluid_mapper->UseLookupTableScalarRangeOn();
   fluid_mapper->ScalarVisibilityOn();
-  fluid_mapper->SetInterpolateScalarsBeforeMapping(opt.field != RenderField::kFragment);
   vtkNew<vtkActor> fluid_actor;
   fluid_actor->SetMapper(fluid_mapper);
   fluid_actor->GetProperty()->LightingOff();
   fluid_actor->GetProperty()->SetAmbient(1.0);
   fluid_actor->GetProperty()->SetDiffuse(0.0);
 
+  const double depth = 1e-3 * std::max(dx, dy);  // what is drawn in front of the fluid
+  vtkNew<vtkPolyDataMapper> outline_mapper;
+  outline_mapper->ScalarVisibilityOff();
+  vtkNew<vtkActor> outline_actor;
+  outline_actor->SetMapper(outline_mapper);
+  outline_actor->GetProperty()->SetColor(0.25, 0.25, 0.25);
+  outline_actor->GetProperty()->SetLineWidth(1.0);
+  outline_actor->GetProperty()->LightingOff();
+  outline_actor->SetPosition(0.0, 0.0, 0.5 * depth);
+
   vtkNew<vtkPolyDataMapper> target_mapper;
   target_mapper->ScalarVisibilityOff();
   vtkNew<vtkActor> target_actor;
   target_actor->SetMapper(target_mapper);
-  target_actor->GetProperty()->SetColor(0.12, 0.12, 0.12);
+  target_actor->GetProperty()->SetColor(0.1, 0.1, 0.1);
   target_actor->GetProperty()->SetLineWidth(3.0);
   target_actor->GetProperty()->LightingOff();
-  target_actor->SetPosition(0.0, 0.0, 1e-3 * std::max(dx, dy));  // in front of the fluid
+  target_actor->SetPosition(0.0, 0.0, depth);
+
+  // The same outline's nodes as round dots of the line's width, which close the notches VTK's
+  // wide lines leave where two segments meet at an angle.
+  vtkNew<vtkActor> target_joints;
+  target_joints->SetMapper(target_mapper);
+  target_joints->GetProperty()->SetColor(0.1, 0.1, 0.1);
+  target_joints->GetProperty()->SetRepresentationToPoints();
+  target_joints->GetProperty()->SetPointSize(3.0);
+  target_joints->GetProperty()->RenderPointsAsSpheresOn();
+  target_joints->GetProperty()->LightingOff();
+  target_joints->SetPosition(0.0, 0.0, depth);
 
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(1.0, 1.0, 1.0);
+  renderer->UseFXAAOn();  // anti-aliased edges: the offscreen window has no multisampling
   renderer->AddActor(fluid_actor);
+  renderer->AddActor(outline_actor);
   renderer->AddActor(target_actor);
+  renderer->AddActor(target_joints);
 
   auto text = [&](int size, bool bold) {
     vtkNew<vtkTextActor> t;
@@ -388,41 +586,81 @@ RenderResult render_run(const RenderOptions& opt) {
     renderer->AddViewProp(t);
     return vtkSmartPointer<vtkTextActor>(t.GetPointer());
   };
-  const auto title = text(26, true);
+  const auto title = text(24, true);
   title->SetInput(case_name.c_str());
-  title->SetDisplayPosition(static_cast<int>(left), H - 42);
+  title->SetDisplayPosition(static_cast<int>(left), H - 38);
   const auto clock = text(22, false);
-  clock->SetDisplayPosition(static_cast<int>(left), H - 74);
+  clock->SetDisplayPosition(static_cast<int>(left), H - 70);
 
-  vtkNew<vtkScalarBarActor> bar;
-  bar->SetLookupTable(lut);
-  bar->SetTitle(field_title(opt.field).c_str());
-  bar->SetNumberOfLabels(opt.field == RenderField::kFragment
-                             ? std::clamp<int>(static_cast<int>(std::lround(hi - lo)) + 1, 2, 6)
-                             : 6);
-  bar->SetLabelFormat(opt.field == RenderField::kFragment ? "%.0f" : "%-#.4g");
-  bar->UnconstrainedFontSizeOn();
-  bar->GetTitleTextProperty()->SetColor(0.0, 0.0, 0.0);
-  bar->GetTitleTextProperty()->SetFontSize(20);
-  bar->GetTitleTextProperty()->SetBold(true);
-  bar->GetTitleTextProperty()->SetItalic(false);
-  bar->GetTitleTextProperty()->ShadowOff();
-  bar->GetLabelTextProperty()->SetColor(0.0, 0.0, 0.0);
-  bar->GetLabelTextProperty()->SetFontSize(18);
-  bar->GetLabelTextProperty()->SetItalic(false);
-  bar->GetLabelTextProperty()->ShadowOff();
-  bar->GetPositionCoordinate()->SetCoordinateSystemToDisplay();
-  bar->GetPositionCoordinate()->SetValue(W - right + 30, bottom);
-  bar->GetPosition2Coordinate()->SetCoordinateSystemToDisplay();
-  bar->GetPosition2Coordinate()->SetValue(right - 50, H - top - bottom);
-  bar->SetMaximumWidthInPixels(static_cast<int>(right - 50));
-  bar->SetBarRatio(0.25);
-  bar->SetVerticalTitleSeparation(16);
-  renderer->AddViewProp(bar);
+  if (categorical) {
+    // A legend of swatches: one per coloured fragment, and the grey of the small ones.
+    const auto heading = text(20, true);
+    heading->SetInput("fragment (id)");
+    heading->SetDisplayPosition(static_cast<int>(W - right + 16), static_cast<int>(H - top + 6));
+    std::vector<std::pair<std::string, std::array<double, 3>>> entries;
+    for (const int id : bodies) {
+      std::array<double, 3> rgb{};
+      lut->GetColor(id, rgb.data());
+      entries.emplace_back(std::to_string(id), rgb);
+    }
+    const double* nan = lut->GetNanColor();  // RGBA
+    entries.emplace_back(fmt::format("< {} particles", kBodyParticles),
+                         std::array<double, 3>{nan[0], nan[1], nan[2]});
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      const double x = W - right + 18, y = H - top - 28.0 * static_cast<double>(k + 1), side = 18;
+      vtkNew<vtkPoints> corners;
+      for (const auto& [u, v] : {std::pair{0.0, 0.0}, {side, 0.0}, {side, side}, {0.0, side}})
+        corners->InsertNextPoint(x + u, y + v, 0.0);
+      vtkNew<vtkCellArray> quad;
+      const vtkIdType q[4] = {0, 1, 2, 3};
+      quad->InsertNextCell(4, q);
+      vtkNew<vtkPolyData> square;
+      square->SetPoints(corners);
+      square->SetPolys(quad);
+      vtkNew<vtkPolyDataMapper2D> square_mapper;
+      square_mapper->SetInputData(square);
+      vtkNew<vtkActor2D> swatch;
+      swatch->SetMapper(square_mapper);
+      swatch->GetProperty()->SetColor(entries[k].second.data());
+      renderer->AddViewProp(swatch);
+      const auto label = text(18, false);
+      label->SetInput(entries[k].first.c_str());
+      label->SetDisplayPosition(static_cast<int>(x + side + 10), static_cast<int>(y));
+    }
+  } else {
+    vtkNew<vtkScalarBarActor> bar;
+    bar->SetLookupTable(lut);
+    bar->SetTitle(scale_bar.title.c_str());
+    bar->UnconstrainedFontSizeOn();
+    bar->GetTitleTextProperty()->SetColor(0.0, 0.0, 0.0);
+    bar->GetTitleTextProperty()->SetFontSize(20);
+    bar->GetTitleTextProperty()->SetBold(true);
+    bar->GetTitleTextProperty()->SetItalic(false);
+    bar->GetTitleTextProperty()->ShadowOff();
+    bar->GetLabelTextProperty()->SetColor(0.0, 0.0, 0.0);
+    bar->GetLabelTextProperty()->SetFontSize(18);
+    bar->GetLabelTextProperty()->SetItalic(false);
+    bar->GetLabelTextProperty()->SetBold(false);
+    bar->GetLabelTextProperty()->ShadowOff();
+    vtkNew<vtkDoubleArray> ticks;
+    for (const double t : scale_bar.ticks) ticks->InsertNextValue(t);
+    bar->SetUseCustomLabels(true);
+    bar->SetCustomLabels(ticks);
+    bar->SetLabelFormat("%g");
+    bar->SetDrawAnnotations(false);
+    bar->GetPositionCoordinate()->SetCoordinateSystemToDisplay();
+    bar->GetPositionCoordinate()->SetValue(W - right + 30, bottom);
+    bar->GetPosition2Coordinate()->SetCoordinateSystemToDisplay();
+    bar->GetPosition2Coordinate()->SetValue(right - 50, H - top - bottom);
+    bar->SetMaximumWidthInPixels(static_cast<int>(right - 50));
+    bar->SetBarRatio(0.22);
+    bar->SetVerticalTitleSeparation(14);
+    renderer->AddViewProp(bar);
+  }
 
   // The scale bar, in display coordinates (pixels from the bottom left).
   const double bar_len = nice_length(0.3 * plot_w / scale);
-  const double bar_px = bar_len * scale, bx = left, by = 40, tick = 8;
+  const double bar_px = bar_len * scale, bx = left, by = 32, tick = 8;
   vtkNew<vtkPoints> sp;
   sp->InsertNextPoint(bx, by, 0);
   sp->InsertNextPoint(bx + bar_px, by, 0);
@@ -467,16 +705,20 @@ RenderResult render_run(const RenderOptions& opt) {
 
   RenderResult result;
   for (std::size_t i = 0; i < fluid.size(); i += every) {
-    const auto grid = read_fluid(fluid[i].file, opt.field);
-    fluid_mapper->SetInputData(grid);
+    const FluidData d = read_fluid(fluid[i].file, opt.field);
+    set_colouring(d, opt.field, scale_bar.unit);
+    fluid_mapper->SetInputData(d.grid);
+    outline_mapper->SetInputData(boundary_edges(d.grid));
     const long ti = nearest(targets, fluid[i].time_s);
     if (ti >= 0) {
       target_mapper->SetInputData(read_targets(targets[static_cast<std::size_t>(ti)].file));
       target_actor->VisibilityOn();
+      target_joints->VisibilityOn();
     } else {
       target_actor->VisibilityOff();
+      target_joints->VisibilityOff();
     }
-    clock->SetInput(fmt::format("t = {:.3f} ms", fluid[i].time_s * 1e3).c_str());
+    clock->SetInput(fmt::format("t = {:.2f} ms", fluid[i].time_s * 1e3).c_str());
     window->Render();
 
     vtkNew<vtkWindowToImageFilter> grab;
@@ -523,6 +765,8 @@ RenderResult render_run(const RenderOptions& opt) {
                                     "25",
                                     "-f",
                                     "mp4",
+                                    "-movflags",
+                                    "+faststart",
                                     tmp.string()});
         if (rc != 0) throw std::runtime_error(fmt::format("ffmpeg exited with status {}", rc));
       });

@@ -1,4 +1,5 @@
-// gannet render, end to end: a short run of the default jet case, then its frames.
+// gannet render, end to end: a short run of the default case (the bird above the leading edge),
+// then its frames.
 
 #include <gtest/gtest.h>
 
@@ -86,7 +87,8 @@ TEST_F(RenderTest, RunAndRenderSucceed) {
   EXPECT_TRUE(fs::is_regular_file(*dir_ / "render" / "view.json"));
 }
 
-TEST_F(RenderTest, FrameIs1280x720) {
+TEST_F(RenderTest, FrameHasTheSizeOfViewJson) {
+  // The height is the default 720 px; the width fits the view's aspect, even for the video.
   ASSERT_EQ(render_rc_, 0);
   const std::string png = slurp(*dir_ / "render" / "frame_00000.png");
   ASSERT_GE(png.size(), 24u);
@@ -98,8 +100,35 @@ TEST_F(RenderTest, FrameIs1280x720) {
            (static_cast<unsigned>(static_cast<unsigned char>(png[at + 2])) << 8) |
            static_cast<unsigned>(static_cast<unsigned char>(png[at + 3]));
   };
-  EXPECT_EQ(be32(16), 1280u);
+  const std::string json = slurp(*dir_ / "render" / "view.json");
+  EXPECT_EQ(be32(16), static_cast<unsigned>(json_number(json, "width")));
   EXPECT_EQ(be32(20), 720u);
+  EXPECT_EQ(be32(16) % 2, 0u);
+  EXPECT_GE(be32(16), 640u);
+  EXPECT_LE(be32(16), 1600u);
+}
+
+TEST_F(RenderTest, PressureRangeIsRoundAndCentredOnZero) {
+  ASSERT_EQ(render_rc_, 0);
+  const auto range = json_pair(slurp(*dir_ / "render" / "view.json"), "range");
+  EXPECT_EQ(range[0], -range[1]);
+  EXPECT_GT(range[1], 0.0);
+  // Reference: a round number, 1, 2, 2.5 or 5 x 10^k times an integer of at most 3.
+  const double decade = std::pow(10.0, std::floor(std::log10(range[1])));
+  const double mantissa = range[1] / decade;
+  EXPECT_NEAR(mantissa * 2.0, std::round(mantissa * 2.0), 1e-9) << range[1];
+}
+
+TEST_F(RenderTest, TheAnimationHasItsIndexFirst) {
+  // +faststart: the mp4's moov atom (the index) comes before mdat (the frames).
+  ASSERT_EQ(render_rc_, 0);
+  const fs::path mp4 = *dir_ / "render" / "animation.mp4";
+  if (!fs::exists(mp4)) GTEST_SKIP() << "no ffmpeg: no animation.mp4";
+  const std::string bytes = slurp(mp4);
+  const auto moov = bytes.find("moov"), mdat = bytes.find("mdat");
+  ASSERT_NE(moov, std::string::npos);
+  ASSERT_NE(mdat, std::string::npos);
+  EXPECT_LT(moov, mdat);
 }
 
 TEST_F(RenderTest, FluidColoursSitWhereTheFluidIs) {
@@ -111,8 +140,8 @@ TEST_F(RenderTest, FluidColoursSitWhereTheFluidIs) {
   vtkImageData* img = reader->GetOutput();
   int dims[3];
   img->GetDimensions(dims);
-  ASSERT_EQ(dims[0], 1280);
   ASSERT_EQ(dims[1], 720);
+  const int width = dims[0];
   const int nc = img->GetNumberOfScalarComponents();
   ASSERT_GE(nc, 3);
   // vtkPNGReader puts row 0 at the bottom; view.json counts rows from the top.
@@ -128,7 +157,7 @@ TEST_F(RenderTest, FluidColoursSitWhereTheFluidIs) {
   // Not one flat colour.
   std::set<std::array<int, 3>> colours;
   for (int r = 0; r < 720; r += 7)
-    for (int c = 0; c < 1280; c += 7) colours.insert(rgb(c, r));
+    for (int c = 0; c < width; c += 7) colours.insert(rgb(c, r));
   EXPECT_GT(colours.size(), 10u);
 
   const std::string json = slurp(*dir_ / "render" / "view.json");
@@ -139,11 +168,12 @@ TEST_F(RenderTest, FluidColoursSitWhereTheFluidIs) {
   auto at = [&](double x, double y) {
     const int col = static_cast<int>(std::floor(origin[0] + scale * x));
     const int row = static_cast<int>(std::floor(origin[1] - scale * y));
-    EXPECT_TRUE(col >= 0 && col < 1280 && row >= 0 && row < 720) << x << ", " << y;
-    return rgb(std::clamp(col, 0, 1279), std::clamp(row, 0, 719));
+    EXPECT_TRUE(col >= 0 && col < width && row >= 0 && row < 720) << x << ", " << y;
+    return rgb(std::clamp(col, 0, width - 1), std::clamp(row, 0, 719));
   };
-  EXPECT_NE(at(0.0, 0.05), white) << "the jet's centre is background";
-  EXPECT_EQ(at(0.09, 0.09), white) << "far from the fluid is not background";
+  // The bird: R = 60 mm, its nose tip at (0, 15 mm), the nose's centre at (0, 75 mm).
+  EXPECT_NE(at(0.0, 0.1), white) << "the bird's middle is background";
+  EXPECT_EQ(at(-0.065, 0.02), white) << "beside the bird's nose is not background";
 }
 
 TEST(Render, MissingFolderIsBadInput) {
