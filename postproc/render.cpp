@@ -569,13 +569,19 @@ RenderResult render_run(const RenderOptions& opt) {
   target_joints->GetProperty()->LightingOff();
   target_joints->SetPosition(0.0, 0.0, depth);
 
+  // Two layers: the scene in the plot area only, so that a long target ends at its edge, and
+  // the annotations (title, time, colour bar or legend, scale bar) around it.
+  vtkNew<vtkRenderer> scene;
+  scene->SetLayer(1);
+  scene->SetViewport(left / W, bottom / H, (W - right) / W, (H - top) / H);
+  scene->UseFXAAOn();  // anti-aliased edges: the offscreen window has no multisampling
+  scene->AddActor(fluid_actor);
+  scene->AddActor(outline_actor);
+  scene->AddActor(target_actor);
+  scene->AddActor(target_joints);
   vtkNew<vtkRenderer> renderer;
+  renderer->SetLayer(0);
   renderer->SetBackground(1.0, 1.0, 1.0);
-  renderer->UseFXAAOn();  // anti-aliased edges: the offscreen window has no multisampling
-  renderer->AddActor(fluid_actor);
-  renderer->AddActor(outline_actor);
-  renderer->AddActor(target_actor);
-  renderer->AddActor(target_joints);
 
   auto text = [&](int size, bool bold) {
     vtkNew<vtkTextActor> t;
@@ -687,21 +693,32 @@ RenderResult render_run(const RenderOptions& opt) {
   scale_text->SetInput(length_label(bar_len).c_str());
   scale_text->SetDisplayPosition(static_cast<int>(bx + bar_px + 14), static_cast<int>(by - 9));
 
-  vtkCamera* cam = renderer->GetActiveCamera();
+  vtkCamera* cam = scene->GetActiveCamera();
   cam->ParallelProjectionOn();
-  const double focal_x = (0.5 * W - origin_col) / scale, focal_y = (origin_row - 0.5 * H) / scale;
   const double dist = 10.0 * std::max(dx, dy);
-  cam->SetFocalPoint(focal_x, focal_y, 0.0);
-  cam->SetPosition(focal_x, focal_y, dist);
+  cam->SetFocalPoint(cx, cy, 0.0);
+  cam->SetPosition(cx, cy, dist);
   cam->SetViewUp(0.0, 1.0, 0.0);
-  cam->SetParallelScale(0.5 * H / scale);
+  cam->SetParallelScale(0.5 * plot_h / scale);
   cam->SetClippingRange(0.5 * dist, 1.5 * dist);
 
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(1);
   window->SetSize(W, H);
   window->SetMultiSamples(0);
+  window->SetNumberOfLayers(2);
   window->AddRenderer(renderer);
+  window->AddRenderer(scene);
+
+  // The time's decimals: one more than the frames' spacing in ms needs (0.1 ms: "2.70 ms").
+  double spacing_ms = std::numeric_limits<double>::infinity();
+  for (std::size_t i = every; i < fluid.size(); i += every)
+    if (fluid[i].time_s > fluid[i - every].time_s)
+      spacing_ms = std::min(spacing_ms, 1e3 * (fluid[i].time_s - fluid[i - every].time_s));
+  const int decimals =
+      std::isfinite(spacing_ms)
+          ? std::clamp(static_cast<int>(std::ceil(-std::log10(spacing_ms) - 1e-9)) + 1, 0, 4)
+          : 2;
 
   RenderResult result;
   for (std::size_t i = 0; i < fluid.size(); i += every) {
@@ -718,7 +735,7 @@ RenderResult render_run(const RenderOptions& opt) {
       target_actor->VisibilityOff();
       target_joints->VisibilityOff();
     }
-    clock->SetInput(fmt::format("t = {:.2f} ms", fluid[i].time_s * 1e3).c_str());
+    clock->SetInput(fmt::format("t = {:.{}f} ms", fluid[i].time_s * 1e3, decimals).c_str());
     window->Render();
 
     vtkNew<vtkWindowToImageFilter> grab;
