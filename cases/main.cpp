@@ -297,8 +297,8 @@ int sweep_command(const SweepCliOptions& opt) {
   }
   const cases::Sweep sweep = cases::read_sweep(dir);
   if (opt.slurm) {
-    const auto submit = cases::write_slurm(dir, sweep, std::filesystem::canonical("/proc/self/exe"),
-                                           opt.jobs ? opt.jobs : 1);
+    const auto submit =
+        cases::write_slurm(dir, sweep, std::filesystem::canonical("/proc/self/exe"), opt.jobs);
     std::cerr << fmt::format("gannet sweep: {} points; submit them with {}\n", sweep.points.size(),
                              submit.string());
     return kExitSuccess;

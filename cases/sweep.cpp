@@ -463,19 +463,21 @@ fs::path write_slurm(const fs::path& dir, const Sweep& sweep, const std::string&
   write_file_atomically(
       slurm / "array.sbatch",
       fmt::format("#!/bin/bash\n"
-                  "# gannet sweep: one array task per point of {0}/sweep.toml ({1} points), {2} at "
-                  "a time.\n"
+                  "# gannet sweep: one array task per point of {0}/sweep.toml ({1} points), {2}.\n"
                   "# Submit it with slurm/submit.sh, which gathers sweep.csv after it. Add the "
                   "#SBATCH lines your\n# cluster needs (--partition, --time, --account).\n"
                   "#SBATCH --job-name=gannet-sweep\n"
-                  "#SBATCH --array=0-{3}%{2}\n"
+                  "#SBATCH --array=0-{3}{6}\n"
                   "#SBATCH --ntasks=1\n"
                   "#SBATCH --cpus-per-task=1\n"
                   "#SBATCH --output={0}/slurm/task_%a.out\n"
                   "set -euo pipefail\n"
                   "exec {4} sweep {5} --task \"${{SLURM_ARRAY_TASK_ID:?run it as a Slurm array "
                   "task}}\"\n",
-                  abs.string(), n, std::max(1u, jobs), n - 1, gannet, where));
+                  abs.string(), n,
+                  jobs > 0 ? fmt::format("{} at a time", jobs) : std::string("as many at a time as "
+                                                                             "Slurm gives"),
+                  n - 1, gannet, where, jobs > 0 ? fmt::format("%{}", jobs) : std::string()));
   write_file_atomically(slurm / "gather.sbatch",
                         fmt::format("#!/bin/bash\n"
                                     "# gannet sweep: writes {0}/sweep.csv once the array is over.\n"

@@ -62,7 +62,9 @@ Sweep read_sweep(const std::filesystem::path& dir);
 
 /// How the points run.
 struct SweepRunOptions {
-  std::string program = "/proc/self/exe";  ///< the gannet program that runs a point
+  /// The gannet program that runs the points: this one by default; a caller that is not the
+  /// gannet program (a Python binding) gives gannet's path.
+  std::string program = "/proc/self/exe";
   unsigned jobs = 1;                       ///< points at a time (>= 1)
   std::FILE* progress = stderr;            ///< the progress line; nullptr for none
 };
@@ -92,7 +94,8 @@ struct SweepTally {
 /// The same points give the same file whatever order they ran in, but for `wall_s`.
 SweepTally gather_sweep(const std::filesystem::path& dir);
 
-/// Writes DIR/slurm/array.sbatch (a job array of one task per point, `jobs` at a time, each
+/// Writes DIR/slurm/array.sbatch (a job array of one task per point, `jobs` at a time (0: no
+/// limit), each
 /// `program sweep DIR --task $SLURM_ARRAY_TASK_ID`), DIR/slurm/gather.sbatch (`program sweep
 /// DIR --gather`) and DIR/slurm/submit.sh (submits the array, then the gather after it).
 /// Returns the path of submit.sh.
