@@ -176,6 +176,38 @@ TEST_F(RenderTest, FluidColoursSitWhereTheFluidIs) {
   EXPECT_EQ(at(-0.065, 0.02), white) << "beside the bird's nose is not background";
 }
 
+TEST(Render, FragmentsTakeTheirStableIdsColour) {
+  // The bird before it splits is fragment 0 of fragments.csv: ColorBrewer Dark2's first colour,
+  // #1b9e77, and the only id in the legend.
+  const fs::path dir =
+      fs::temp_directory_path() / ("gannet_test_render_fragment_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ASSERT_EQ(run(std::string(GANNET_BINARY) +
+                " run --set time.end=2e-4 --set output.vtk_interval=1e-4 --set output.progress=false"
+                " --set output.render=false --out '" + dir.string() + "' > /dev/null 2>&1"),
+            0);
+  ASSERT_EQ(run(std::string(GANNET_BINARY) + " render '" + dir.string() +
+                "' --field fragment > /dev/null 2>&1"),
+            0);
+  const std::string json = slurp(dir / "render" / "view.json");
+  EXPECT_NE(json.find("\"fragments_coloured\": [0]"), std::string::npos) << json;
+  vtkNew<vtkPNGReader> reader;
+  const std::string file = (dir / "render" / "frame_00001.png").string();
+  reader->SetFileName(file.c_str());
+  reader->Update();
+  int dims[3];
+  reader->GetOutput()->GetDimensions(dims);
+  const double scale = json_number(json, "scale_px_per_m");
+  const auto origin = json_pair(json, "origin_px");
+  const int col = static_cast<int>(origin[0]), row = static_cast<int>(origin[1] - scale * 0.1);
+  std::array<int, 3> c{};
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<int>(
+        reader->GetOutput()->GetScalarComponentAsDouble(col, dims[1] - 1 - row, 0, k));
+  EXPECT_EQ(c, (std::array<int, 3>{27, 158, 119}));
+  fs::remove_all(dir);
+}
+
 TEST(Render, MissingFolderIsBadInput) {
   const fs::path missing = fs::temp_directory_path() / "gannet_test_render_no_such_folder";
   std::error_code ec;
