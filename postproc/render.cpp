@@ -11,8 +11,6 @@
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
-#include <vtkColorSeries.h>
-#include <vtkColorTransferFunction.h>
 #include <vtkDataSetMapper.h>
 #include <vtkDoubleArray.h>
 #include <vtkIdList.h>
@@ -44,7 +42,6 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <map>
 #include <regex>
@@ -54,7 +51,8 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
-#include "common/subprocess.hpp"
+#include "postproc/animation.hpp"
+#include "postproc/colour_map.hpp"
 #include "postproc/xvfb.hpp"
 
 namespace gannet::postproc {
@@ -201,118 +199,29 @@ FluidData read_fluid(const fs::path& file, RenderField field) {
   return d;
 }
 
-/// The q-quantile (q in [0, 1]) of `v` (reordered), or 0 when v is empty.
-double quantile(std::vector<double>& v, double q) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
-/// The smallest of 1, 2, 2.5 and 5 x 10^k that is at least x (> 0): a tick step.
-double nice_step(double x) {
-  const double decade = std::pow(10.0, std::floor(std::log10(x)));
-  for (const double m : {1.0, 2.0, 2.5, 5.0})
-    if (m * decade >= x * (1.0 - 1e-9)) return m * decade;
-  return 10.0 * decade;
-}
-
-/// The colour range and its ticks, in the unit shown (Pa, kPa, MPa or m/s).
-struct Scale {
-  double lo = 0.0, hi = 1.0;   ///< the range, SI (Pa or m/s)
-  double unit = 1.0;           ///< SI per shown unit (1e6 for MPa)
-  std::string title;           ///< "pressure [MPa]"
-  std::vector<double> ticks;   ///< in the shown unit
-};
-
-Scale make_scale(RenderField field, std::optional<std::array<double, 2>> range, double robust) {
-  Scale s;
-  double step = 0.0;
-  if (range) {
-    s.lo = (*range)[0], s.hi = (*range)[1];
-    step = nice_step((s.hi - s.lo) / 5.0);
-  } else if (field == RenderField::kPressure) {
-    // +-P: about three round steps either side of 0, P a whole number of them.
-    robust = robust > 0.0 ? robust : 1.0;
-    step = nice_step(robust / 3.0);
-    s.hi = step * std::ceil(robust / step * (1.0 - 1e-9));
-    s.lo = -s.hi;
-  } else {
-    robust = robust > 0.0 ? robust : 1.0;
-    step = nice_step(robust / 4.0);
-    s.lo = 0.0, s.hi = step * std::ceil(robust / step * (1.0 - 1e-9));
-  }
-  const double big = std::max(std::abs(s.lo), std::abs(s.hi));
-  if (field == RenderField::kPressure) {
-    s.unit = big >= 1e6 ? 1e6 : big >= 1e3 ? 1e3 : 1.0;
-    s.title = fmt::format("pressure [{}]", s.unit == 1e6 ? "MPa" : s.unit == 1e3 ? "kPa" : "Pa");
-  } else {
-    s.title = "speed [m/s]";
-  }
-  for (double t = step * std::ceil(s.lo / step - 1e-9); t <= s.hi + 1e-9 * step; t += step)
-    s.ticks.push_back((std::abs(t) < 1e-9 * step ? 0.0 : t) / s.unit);
-  return s;
-}
-
-/// A lookup table of 256 colours over [lo, hi] from VTK's colour functions: pressure on the
-/// diverging cool-warm map (Moreland 2009; ParaView's "Cool to Warm" end points, interpolated
-/// by vtkColorTransferFunction's diverging colour space) with its neutral grey at 0; speed on
-/// ColorBrewer's sequential blue-purple (vtkColorSeries), interpolated in CIE Lab, without its
-/// near-white first class, which would vanish on the white background.
+/// A lookup table of 256 colours over [lo, hi] (continuous_colours).
 vtkSmartPointer<vtkLookupTable> continuous_table(RenderField field, double lo, double hi) {
-  vtkNew<vtkColorTransferFunction> ctf;
-  if (field == RenderField::kPressure) {
-    ctf->SetColorSpaceToDiverging();
-    const double cool[3] = {0.230, 0.299, 0.754}, warm[3] = {0.706, 0.016, 0.150};
-    if (lo < 0.0 && hi > 0.0) {
-      const double m = std::max(-lo, hi);  // the same colour for the same |p| on both sides
-      ctf->AddRGBPoint(-m, cool[0], cool[1], cool[2]);
-      ctf->AddRGBPoint(m, warm[0], warm[1], warm[2]);
-    } else {
-      ctf->AddRGBPoint(lo, cool[0], cool[1], cool[2]);
-      ctf->AddRGBPoint(hi, warm[0], warm[1], warm[2]);
-    }
-  } else {
-    vtkNew<vtkColorSeries> series;
-    series->SetColorScheme(vtkColorSeries::BREWER_SEQUENTIAL_BLUE_PURPLE_9);
-    ctf->SetColorSpaceToLab();
-    const int first = 1, last = series->GetNumberOfColors() - 1;
-    for (int k = first; k <= last; ++k) {
-      const vtkColor3ub c = series->GetColor(k);
-      ctf->AddRGBPoint(lo + (hi - lo) * (k - first) / double(last - first), c.GetRed() / 255.0,
-                       c.GetGreen() / 255.0, c.GetBlue() / 255.0);
-    }
-  }
   auto lut = vtkSmartPointer<vtkLookupTable>::New();
-  lut->SetNumberOfTableValues(256);
+  const std::vector<Rgb> colours = continuous_colours(field, lo, hi, 256);
+  lut->SetNumberOfTableValues(static_cast<vtkIdType>(colours.size()));
   lut->SetTableRange(lo, hi);
-  for (int k = 0; k < 256; ++k) {
-    double rgb[3];
-    ctf->GetColor(lo + (hi - lo) * k / 255.0, rgb);
-    lut->SetTableValue(k, rgb[0], rgb[1], rgb[2], 1.0);
-  }
+  for (std::size_t k = 0; k < colours.size(); ++k)
+    lut->SetTableValue(static_cast<vtkIdType>(k), colours[k][0], colours[k][1], colours[k][2], 1.0);
   return lut;
 }
 
-/// Fragments with at least this many particles in some frame get a colour of their own (a
-/// body, as the volume bookkeeping counts one: docs/design.md); smaller ones are grey.
-constexpr int kBodyParticles = 30;
-
-/// A categorical table: one ColorBrewer "Dark2" colour (vtkColorSeries) per stable id of
-/// `bodies`, in id order, the same in every frame; every other id maps to the NaN colour, grey.
+/// A categorical table: fragment_colour(k) for the k-th stable id of `bodies`, the same in
+/// every frame; every other id maps to the NaN colour, kSmallFragmentColour.
 vtkSmartPointer<vtkLookupTable> fragment_table(const std::vector<int>& bodies) {
-  vtkNew<vtkColorSeries> series;
-  series->SetColorScheme(vtkColorSeries::BREWER_QUALITATIVE_DARK2);
   auto lut = vtkSmartPointer<vtkLookupTable>::New();
   lut->IndexedLookupOn();
   lut->SetNumberOfTableValues(std::max<vtkIdType>(1, static_cast<vtkIdType>(bodies.size())));
   for (std::size_t k = 0; k < bodies.size(); ++k) {
-    const vtkColor3ub c = series->GetColor(static_cast<int>(k) % series->GetNumberOfColors());
-    lut->SetTableValue(static_cast<vtkIdType>(k), c.GetRed() / 255.0, c.GetGreen() / 255.0,
-                       c.GetBlue() / 255.0, 1.0);
+    const Rgb c = fragment_colour(k);
+    lut->SetTableValue(static_cast<vtkIdType>(k), c[0], c[1], c[2], 1.0);
     lut->SetAnnotation(vtkVariant(bodies[k]), std::to_string(bodies[k]));
   }
-  lut->SetNanColor(0.62, 0.62, 0.62, 1.0);
+  lut->SetNanColor(kSmallFragmentColour[0], kSmallFragmentColour[1], kSmallFragmentColour[2], 1.0);
   return lut;
 }
 
@@ -389,14 +298,6 @@ long nearest(const std::vector<PvdEntry>& series, double t) {
   return best;
 }
 
-/// Runs `argv` (argv[0] a full path) with stdin from /dev/null and waits for it; returns its exit
-/// status, or -1 when it did not exit normally. Throws SubprocessError when it cannot be started.
-int run_program(const std::vector<std::string>& argv) {
-  SpawnOptions io;
-  io.in = Redirect::null();
-  return spawn(argv, io).wait().exit_code;
-}
-
 /// A "nice" scale-bar length (1, 2 or 5 x 10^k m) of at most `max_len` m.
 double nice_length(double max_len) {
   const double decade = std::pow(10.0, std::floor(std::log10(max_len)));
@@ -411,9 +312,6 @@ std::string length_label(double len_m) {
   return fmt::format("{:g} um", len_m * 1e6);
 }
 
-fs::path frame_path(const fs::path& dir, std::size_t k) {
-  return dir / fmt::format("frame_{:05d}.png", k);
-}
 
 }  // namespace
 
@@ -473,7 +371,8 @@ RenderResult render_run(const RenderOptions& opt) {
   if (xs.empty())
     throw InputError({pvd.string(), 0}, "", "every frame of fluid.pvd is empty",
                      "Render a run whose fluid has particles");
-  const Scale scale_bar = make_scale(opt.field, opt.range, quantile(magnitudes, 0.99));
+  const ColourScale scale_bar =
+      make_colour_scale(opt.field, opt.range, quantile(magnitudes, 0.99));
   std::vector<int> bodies;
   for (const auto& [id, n] : largest)
     if (n >= kBodyParticles) bodies.push_back(id);
@@ -743,7 +642,7 @@ RenderResult render_run(const RenderOptions& opt) {
     grab->SetInputBufferTypeToRGB();
     grab->ReadFrontBufferOff();
     grab->Update();
-    const fs::path png = frame_path(out_dir, result.frames);
+    const fs::path png = frame_file(out_dir, result.frames);
     write_atomically_with(png, [&](const fs::path& tmp) {
       vtkNew<vtkPNGWriter> writer;
       writer->SetFileName(tmp.c_str());
@@ -755,68 +654,10 @@ RenderResult render_run(const RenderOptions& opt) {
     ++result.frames;
   }
   // Frames of an earlier, longer render would join the animation: remove them.
-  for (std::size_t k = result.frames; fs::exists(frame_path(out_dir, k), ec); ++k)
-    fs::remove(frame_path(out_dir, k), ec);
+  for (std::size_t k = result.frames; fs::exists(frame_file(out_dir, k), ec); ++k)
+    fs::remove(frame_file(out_dir, k), ec);
 
-  if (!opt.animate) return result;
-  if (const std::string ffmpeg = find_on_path("ffmpeg"); !ffmpeg.empty()) {
-    const fs::path mp4 = out_dir / "animation.mp4";
-    try {
-      write_atomically_with(mp4, [&](const fs::path& tmp) {
-        const int rc = run_program({ffmpeg,
-                                    "-y",
-                                    "-loglevel",
-                                    "error",
-                                    "-nostdin",
-                                    "-framerate",
-                                    "25",
-                                    "-i",
-                                    (out_dir / "frame_%05d.png").string(),
-                                    "-frames:v",
-                                    std::to_string(result.frames),
-                                    "-c:v",
-                                    "libx264",
-                                    "-pix_fmt",
-                                    "yuv420p",
-                                    "-r",
-                                    "25",
-                                    "-f",
-                                    "mp4",
-                                    "-movflags",
-                                    "+faststart",
-                                    tmp.string()});
-        if (rc != 0) throw std::runtime_error(fmt::format("ffmpeg exited with status {}", rc));
-      });
-      result.animation = mp4;
-    } catch (const std::exception& e) {
-      std::cerr << fmt::format("gannet: warning: no animation.mp4: {}; the frames are in {}\n",
-                               e.what(), out_dir.string());
-    }
-  } else if (const std::string convert = find_on_path("convert"); !convert.empty()) {
-    const fs::path gif = out_dir / "animation.gif";
-    try {
-      write_atomically_with(gif, [&](const fs::path& tmp) {
-        std::vector<std::string> args{convert, "-delay", "4", "-loop", "0"};
-        for (std::size_t k = 0; k < result.frames; ++k)
-          args.push_back(frame_path(out_dir, k).string());
-        args.push_back("gif:" + tmp.string());
-        const int rc = run_program(args);
-        if (rc != 0 || !fs::is_regular_file(tmp))
-          throw std::runtime_error(fmt::format("convert exited with status {}", rc));
-      });
-      result.animation = gif;
-      std::cerr << "gannet: ffmpeg is not installed, so the animation is a GIF; for an MP4: "
-                   "apt-get install ffmpeg\n";
-    } catch (const std::exception& e) {
-      std::cerr << fmt::format(
-          "gannet: warning: no animation: {}. For an MP4, install ffmpeg: apt-get install ffmpeg\n",
-          e.what());
-    }
-  } else {
-    std::cerr
-        << "gannet: no animation written: neither ffmpeg nor ImageMagick's convert is on PATH. "
-           "Install it with: apt-get install ffmpeg\n";
-  }
+  if (opt.animate) result.animation = write_animation(out_dir, result.frames);
   return result;
 }
 
