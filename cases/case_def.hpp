@@ -88,7 +88,6 @@ struct CaseDef {
   std::string name = "case";          ///< [case] name
   std::string description;            ///< [case] description, for people
   std::string source;                 ///< the case file's path, or "<default>"
-  std::vector<std::string> overrides;  ///< the --set PATH=VALUE applied to it, in order
   fluid::FluidDef fluid;              ///< [fluid] and [solver]
   bool scaling_velocity_auto = true;  ///< [fluid] scaling_velocity = "auto": the impact speed
   std::vector<BodyDef> bodies;
@@ -98,6 +97,9 @@ struct CaseDef {
   TimeDef time;
   OutputDef output;
   CouplingDef coupling;
+
+  /// The --set PATH=VALUE applied to the case file, in order (case.resolved.toml lists them).
+  std::vector<std::string> overrides;
 };
 
 }  // namespace gannet::cases

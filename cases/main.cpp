@@ -306,8 +306,8 @@ int sweep_command(const SweepCliOptions& opt) {
   if (opt.task) return cases::run_sweep_task(dir, *opt.task, ro);
   if (opt.gather) {
     const cases::SweepTally t = cases::gather_sweep(dir);
-    std::cerr << fmt::format("gannet sweep: {} done, {} failed, {} missing; {}\n", t.done,
-                             t.failed, t.missing, (dir / "sweep.csv").string());
+    std::cerr << fmt::format("gannet sweep: {} done, {} failed, {} missing; {}\n", t.done, t.failed,
+                             t.missing, (dir / "sweep.csv").string());
     return t.done == sweep.points.size() ? kExitSuccess : kExitFailure;
   }
   return cases::run_sweep(dir, ro);

@@ -108,8 +108,7 @@ class RunOutput {
     for (const auto& t : mesh.triangles) triangles.insert(triangles.end(), t.begin(), t.end());
 
     const std::string fluid_file = fmt::format("vtk/fluid_{:06d}.vtu", frames_);
-    postproc::write_fluid_vtu(dir_ / fluid_file,
-                              {x, y, vx, vy, p, free, fragment, triangles, id});
+    postproc::write_fluid_vtu(dir_ / fluid_file, {x, y, vx, vy, p, free, fragment, triangles, id});
     fluid_series_.add(sim_.time(), fluid_file);
     fluid_series_.write(dir_ / "fluid.pvd");
 

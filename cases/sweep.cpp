@@ -62,7 +62,9 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
-std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
+std::string csv_number(double v) {
+  return std::isfinite(v) ? fmt::format("{}", v) : "";
+}
 
 InputError sweep_error(const fs::path& dir, const std::string& problem, const std::string& fix) {
   return InputError({(dir / kManifest).string(), 0}, "", problem, fix);
@@ -127,7 +129,8 @@ std::vector<std::string> string_list(const toml::node* n, const fs::path& dir, c
   std::vector<std::string> out;
   for (const auto& e : *a) {
     const auto v = e.value<std::string>();
-    if (!v) throw sweep_error(dir, fmt::format("'{}' holds a value that is not a string", what), "");
+    if (!v)
+      throw sweep_error(dir, fmt::format("'{}' holds a value that is not a string", what), "");
     out.push_back(*v);
   }
   return out;
@@ -179,8 +182,7 @@ double point_weight(const CaseDef& def) {
   const double h = def.fluid.spacing;
   double area = 0.0;
   for (const auto& b : def.bodies) area += body_area(b);
-  return std::pow(std::max(area / (h * h), 1.0), 1.22) * def.time.end.value() /
-         def.time.dt.value();
+  return std::pow(std::max(area / (h * h), 1.0), 1.22) * def.time.end.value() / def.time.dt.value();
 }
 
 /// Prepares point k to run: its folder, and no record of an earlier run of it.
@@ -287,9 +289,9 @@ Sweep create_sweep(const fs::path& dir, const SweepDef& def) {
   sweep.points = sweep_points(sweep.axes);
   // Every point's case, checked before anything is written: a bad path or value is exit 2.
   for (std::size_t k = 0; k < sweep.points.size(); ++k)
-    resolve_case(read_case_string(
-        text, def.case_file.empty() ? "<default case>" : def.case_file.string(),
-        sweep.point_overrides(k)));
+    resolve_case(read_case_string(text,
+                                  def.case_file.empty() ? "<default case>" : def.case_file.string(),
+                                  sweep.point_overrides(k)));
 
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -419,8 +421,9 @@ SweepTally gather_sweep(const fs::path& dir) {
     std::error_code ec;
     if (!fs::is_regular_file(point_dir / "history.csv", ec)) continue;
     try {
-      const postproc::RunSummary summary = postproc::summarize_run(
-          postproc::read_table(point_dir / "history.csv"), summary_inputs(point_case(dir, sweep, k)));
+      const postproc::RunSummary summary =
+          postproc::summarize_run(postproc::read_table(point_dir / "history.csv"),
+                                  summary_inputs(point_case(dir, sweep, k)));
       for (const auto& [name, value] : postproc::summary_columns(summary)) {
         if (std::find(columns.begin(), columns.end(), name) == columns.end())
           columns.push_back(name);
@@ -432,7 +435,8 @@ SweepTally gather_sweep(const fs::path& dir) {
     }
   }
   std::string csv = "point";
-  for (const auto& a : sweep.axes) fmt::format_to(std::back_inserter(csv), ",{}", csv_field(a.path));
+  for (const auto& a : sweep.axes)
+    fmt::format_to(std::back_inserter(csv), ",{}", csv_field(a.path));
   csv += ",status,exit_code";
   for (const auto& c : columns) fmt::format_to(std::back_inserter(csv), ",{}", csv_field(c));
   csv += ",wall_s\n";
@@ -475,8 +479,9 @@ fs::path write_slurm(const fs::path& dir, const Sweep& sweep, const std::string&
                   "exec {4} sweep {5} --task \"${{SLURM_ARRAY_TASK_ID:?run it as a Slurm array "
                   "task}}\"\n",
                   abs.string(), n,
-                  jobs > 0 ? fmt::format("{} at a time", jobs) : std::string("as many at a time as "
-                                                                             "Slurm gives"),
+                  jobs > 0 ? fmt::format("{} at a time", jobs)
+                           : std::string("as many at a time as "
+                                         "Slurm gives"),
                   n - 1, gannet, where, jobs > 0 ? fmt::format("%{}", jobs) : std::string()));
   write_file_atomically(slurm / "gather.sbatch",
                         fmt::format("#!/bin/bash\n"

@@ -65,8 +65,8 @@ struct SweepRunOptions {
   /// The gannet program that runs the points: this one by default; a caller that is not the
   /// gannet program (a Python binding) gives gannet's path.
   std::string program = "/proc/self/exe";
-  unsigned jobs = 1;                       ///< points at a time (>= 1)
-  std::FILE* progress = stderr;            ///< the progress line; nullptr for none
+  unsigned jobs = 1;             ///< points at a time (>= 1)
+  std::FILE* progress = stderr;  ///< the progress line; nullptr for none
 };
 
 /// Runs the points of the sweep in `dir` that have not succeeded yet (never run, failed, or
@@ -82,9 +82,9 @@ int run_sweep_task(const std::filesystem::path& dir, std::size_t task,
 
 /// What gather_sweep found.
 struct SweepTally {
-  std::size_t done = 0;     ///< points whose run exited 0
-  std::size_t failed = 0;   ///< points whose run exited otherwise
-  std::size_t missing = 0;  ///< points never run, or still running
+  std::size_t done = 0;             ///< points whose run exited 0
+  std::size_t failed = 0;           ///< points whose run exited otherwise
+  std::size_t missing = 0;          ///< points never run, or still running
   std::vector<std::size_t> to_run;  ///< the indices of the failed and missing points
 };
 

@@ -6,11 +6,17 @@
 
 namespace gannet {
 
-const char* version() { return GANNET_VERSION; }
+const char* version() {
+  return GANNET_VERSION;
+}
 
-const char* git_commit() { return build::kGitCommit; }
+const char* git_commit() {
+  return build::kGitCommit;
+}
 
-bool git_local_changes() { return build::kGitLocalChanges; }
+bool git_local_changes() {
+  return build::kGitLocalChanges;
+}
 
 std::string version_line() {
   return fmt::format("gannet {}, commit {}{}", version(), git_commit(),

@@ -69,8 +69,7 @@ fs::path write_animation(const fs::path& out_dir, std::size_t frames) {
     try {
       write_atomically_with(gif, [&](const fs::path& tmp) {
         std::vector<std::string> args{convert, "-delay", "4", "-loop", "0"};
-        for (std::size_t k = 0; k < frames; ++k)
-          args.push_back(frame_file(out_dir, k).string());
+        for (std::size_t k = 0; k < frames; ++k) args.push_back(frame_file(out_dir, k).string());
         args.push_back("gif:" + tmp.string());
         const int rc = run_program(args);
         if (rc != 0 || !fs::is_regular_file(tmp))

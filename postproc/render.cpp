@@ -31,8 +31,8 @@
 #include <vtkSmartPointer.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
-#include <vtkVariant.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkVariant.h>
 #include <vtkWindowToImageFilter.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
@@ -312,7 +312,6 @@ std::string length_label(double len_m) {
   return fmt::format("{:g} um", len_m * 1e6);
 }
 
-
 }  // namespace
 
 RenderResult render_run(const RenderOptions& opt) {
@@ -337,10 +336,10 @@ RenderResult render_run(const RenderOptions& opt) {
                        fmt::format("fluid.pvd lists '{}', which does not exist", e.file.string()),
                        "Re-run the case into this folder to rewrite its output");
   if (opt.range && !((*opt.range)[0] < (*opt.range)[1]))
-    throw InputError({"--range", 0}, "",
-                     fmt::format("the range [{:g}, {:g}] is empty", (*opt.range)[0],
-                                 (*opt.range)[1]),
-                     "Give LO,HI with LO < HI, in Pa for pressure and m/s for velocity");
+    throw InputError(
+        {"--range", 0}, "",
+        fmt::format("the range [{:g}, {:g}] is empty", (*opt.range)[0], (*opt.range)[1]),
+        "Give LO,HI with LO < HI, in Pa for pressure and m/s for velocity");
   std::vector<PvdEntry> targets;
   if (fs::is_regular_file(run / "targets.pvd", ec)) {
     for (auto& e : read_pvd(run / "targets.pvd"))
@@ -371,8 +370,7 @@ RenderResult render_run(const RenderOptions& opt) {
   if (xs.empty())
     throw InputError({pvd.string(), 0}, "", "every frame of fluid.pvd is empty",
                      "Render a run whose fluid has particles");
-  const ColourScale scale_bar =
-      make_colour_scale(opt.field, opt.range, quantile(magnitudes, 0.99));
+  const ColourScale scale_bar = make_colour_scale(opt.field, opt.range, quantile(magnitudes, 0.99));
   std::vector<int> bodies;
   for (const auto& [id, n] : largest)
     if (n >= kBodyParticles) bodies.push_back(id);

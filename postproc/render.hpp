@@ -25,8 +25,8 @@ struct RenderOptions {
   /// +-P, P the 99th percentile of |p| over the frames' particles rounded up to a round number;
   /// speed: [0, its 99th percentile rounded up]). Unused for fragments.
   std::optional<std::array<double, 2>> range;
-  int width = 0;    ///< image width, px (even); 0: fitted to the view's aspect, 640 to 1600
-  int height = 720; ///< image height, px (even)
+  int width = 0;        ///< image width, px (even); 0: fitted to the view's aspect, 640 to 1600
+  int height = 720;     ///< image height, px (even)
   bool animate = true;  ///< write render/animation.mp4 (or .gif)
 };
 

@@ -6,8 +6,7 @@
 namespace gannet::postproc {
 
 RunSummary summarize_run(const Table& history, const SummaryInputs& in) {
-  if (history.rows() == 0)
-    throw std::invalid_argument(history.source + ": no rows to summarize");
+  if (history.rows() == 0) throw std::invalid_argument(history.source + ": no rows to summarize");
   const auto& t = history.column("t");
   RunSummary s;
   s.speed = in.speed;

@@ -45,10 +45,10 @@ struct TargetSummary {
 };
 
 struct RunSummary {
-  double speed = 0.0;        ///< u0, m/s (SummaryInputs::speed)
-  double end_time = 0.0;     ///< the last row's t, s
-  double steps = 0.0;        ///< the last row's step
-  double fragments = 0.0;    ///< the fluid's fragments in the last row
+  double speed = 0.0;      ///< u0, m/s (SummaryInputs::speed)
+  double end_time = 0.0;   ///< the last row's t, s
+  double steps = 0.0;      ///< the last row's step
+  double fragments = 0.0;  ///< the fluid's fragments in the last row
   std::vector<ProbeSummary> probes;
   std::vector<TargetSummary> targets;
   /// (the targets' impulse along the direction + the fluid's momentum along it at the end) /

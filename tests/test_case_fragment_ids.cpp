@@ -87,7 +87,8 @@ TEST_F(FragmentIds, VtuFragmentsAreTheStableIdsOfFragmentsCsv) {
     const auto row = csv.lower_bound(t - 1e-12);
     ASSERT_NE(row, csv.end()) << t;
     ASSERT_LT(std::abs(row->first - t), 1e-12) << t;
-    EXPECT_EQ(counts, row->second) << "t = " << t << " s: the .vtu's fragments differ from the csv's";
+    EXPECT_EQ(counts, row->second)
+        << "t = " << t << " s: the .vtu's fragments differ from the csv's";
     if (counts.size() >= 2) ++split_frames;
   }
   EXPECT_GE(split_frames, 3u) << "the bird should have split in the last frames";

@@ -30,8 +30,8 @@ TEST(Jobs, ProgressFromALogAndDurations) {
 }
 
 TEST(Jobs, RunsChildrenAndReportsTheirFailures) {
-  const fs::path dir = fs::temp_directory_path() /
-                       fmt::format("gannet_test_jobs_{}", std::random_device{}());
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("gannet_test_jobs_{}", std::random_device{}());
   fs::create_directories(dir);
   // A run of the default jet for a few steps (t = 0.2 ms), one with a --set naming no body
   // (exit 2), and a program that does not exist.
@@ -61,9 +61,8 @@ TEST(Jobs, RunsChildrenAndReportsTheirFailures) {
   log << std::ifstream(dir / "bad.log").rdbuf();
   EXPECT_NE(log.str().find("no body named 'nope'"), std::string::npos) << log.str();
 
-  const std::vector<JobResult> missing =
-      run_jobs((dir / "no_such_program").string(), {{"x", {}, dir / "x.log", 1.0}}, 1, nullptr,
-               "test");
+  const std::vector<JobResult> missing = run_jobs(
+      (dir / "no_such_program").string(), {{"x", {}, dir / "x.log", 1.0}}, 1, nullptr, "test");
   EXPECT_FALSE(missing[0].ok());
   EXPECT_NE(missing[0].describe().find("not started"), std::string::npos) << missing[0].describe();
   fs::remove_all(dir);

@@ -15,15 +15,14 @@ using namespace gannet::postproc;
 /// 100 N s/m) whose momentum falls by 4 N s/m per step; first contact at 2 ms, a spike of 3e5 Pa
 /// at 3 ms, then 5e4 Pa; the plate takes fx = 1 N/m and fy = -4000 N/m at every step.
 Table synthetic_history() {
-  std::string csv =
-      "step,t,fragments,area,momentum_x,momentum_y,apex.p,plate.fx,plate.fy\n";
+  std::string csv = "step,t,fragments,area,momentum_x,momentum_y,apex.p,plate.fx,plate.fy\n";
   for (int k = 0; k <= 12; ++k) {
     const double t = 1e-3 * k;
     const double p = k < 2 ? 0.0 : (k == 3 ? 3e5 : 5e4);
     const double fy = k >= 1 ? -4000.0 : 0.0;  // N/m over 12 steps of 1 ms: -48 N s/m
     csv += std::to_string(k) + "," + std::to_string(t) + "," + (k < 8 ? "1" : "2") + ",0.01,0," +
-           std::to_string(-100.0 + 4.0 * k) + "," + std::to_string(p) + ",1," +
-           std::to_string(fy) + "\n";
+           std::to_string(-100.0 + 4.0 * k) + "," + std::to_string(p) + ",1," + std::to_string(fy) +
+           "\n";
   }
   return parse_table(csv, "synthetic");
 }

@@ -182,10 +182,12 @@ TEST(Render, FragmentsTakeTheirStableIdsColour) {
   const fs::path dir =
       fs::temp_directory_path() / ("gannet_test_render_fragment_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  ASSERT_EQ(run(std::string(GANNET_BINARY) +
-                " run --set time.end=2e-4 --set output.vtk_interval=1e-4 --set output.progress=false"
-                " --set output.render=false --out '" + dir.string() + "' > /dev/null 2>&1"),
-            0);
+  ASSERT_EQ(
+      run(std::string(GANNET_BINARY) +
+          " run --set time.end=2e-4 --set output.vtk_interval=1e-4 --set output.progress=false"
+          " --set output.render=false --out '" +
+          dir.string() + "' > /dev/null 2>&1"),
+      0);
   ASSERT_EQ(run(std::string(GANNET_BINARY) + " render '" + dir.string() +
                 "' --field fragment > /dev/null 2>&1"),
             0);

@@ -127,9 +127,9 @@ TEST_F(SweepEndToEnd, BadInputRunsNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "sweep.toml"));
   // Another sweep into the folder of a first one: exit 2, the first one kept.
   ASSERT_EQ(gannet("sweep " + sweep_args(dir_ / "one") + " --slurm").code, 0);
-  const auto other = gannet("sweep " + std::string(GANNET_SOURCE_DIR) +
-                            "/cases/jet_plate.toml --vary fluid.spacing=1e-3 --out " +
-                            (dir_ / "one").string());
+  const auto other =
+      gannet("sweep " + std::string(GANNET_SOURCE_DIR) +
+             "/cases/jet_plate.toml --vary fluid.spacing=1e-3 --out " + (dir_ / "one").string());
   EXPECT_EQ(other.code, 2) << other.output;
   EXPECT_TRUE(contains(other.output, "holds another sweep"));
   // A task that is not a point, and a folder that holds no sweep.

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "cases/case_def.hpp"
+#include "common/jobs.hpp"
 #include "common/vec2.hpp"
 #include "validation/metrics.hpp"
-#include "common/jobs.hpp"
 
 namespace gannet::validation {
 

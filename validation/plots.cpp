@@ -10,9 +10,9 @@
 #include <fstream>
 #include <system_error>
 
+#include "common/jobs.hpp"
 #include "validation/build.hpp"
 #include "validation/format.hpp"
-#include "common/jobs.hpp"
 
 namespace gannet::validation {
 

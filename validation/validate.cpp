@@ -13,11 +13,11 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/jobs.hpp"
 #include "common/version.hpp"
 #include "validation/plan.hpp"
 #include "validation/plots.hpp"
 #include "validation/report.hpp"
-#include "common/jobs.hpp"
 #include "validation/studies.hpp"
 
 namespace gannet::validation {
@@ -197,7 +197,8 @@ int validate(const ValidateOptions& options) {
   std::fprintf(stderr, "gannet validate: %s%zu runs for %s, %u at a time, into %s\n",
                options.quick ? "--quick: " : "", job_list.size(),
                fmt::format("{}", fmt::join(studies, ", ")).c_str(), jobs, out.string().c_str());
-  const std::vector<JobResult> results = run_jobs(options.program, job_list, jobs, stderr, "gannet validate");
+  const std::vector<JobResult> results =
+      run_jobs(options.program, job_list, jobs, stderr, "gannet validate");
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     plan.runs[i].result = results[i];
     read_back(plan.runs[i], out);
@@ -218,8 +219,8 @@ int validate(const ValidateOptions& options) {
   report.command = options.command;
   report.commit = fmt::format("{}{}", git_commit(),
                               git_local_changes() ? ", with local changes (the work tree differed "
-                                                 "from it when gannet was built)"
-                                               : "");
+                                                    "from it when gannet was built)"
+                                                  : "");
   report.date = utc_now();
   report.machine = fmt::format("{} cores, {} runs at a time", cores, jobs);
   report.plots_note = plots_note;
