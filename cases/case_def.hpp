@@ -97,6 +97,9 @@ struct CaseDef {
   TimeDef time;
   OutputDef output;
   CouplingDef coupling;
+
+  /// The --set PATH=VALUE applied to the case file, in order (case.resolved.toml lists them).
+  std::vector<std::string> overrides;
 };
 
 }  // namespace gannet::cases

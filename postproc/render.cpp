@@ -4,13 +4,17 @@
 #include "postproc/render.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <vtkActor.h>
 #include <vtkActor2D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkDataSetMapper.h>
 #include <vtkDoubleArray.h>
+#include <vtkIdList.h>
+#include <vtkIntArray.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
@@ -28,6 +32,7 @@
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkVariant.h>
 #include <vtkWindowToImageFilter.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
@@ -37,8 +42,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <iostream>
 #include <limits>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -46,7 +51,8 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
-#include "common/subprocess.hpp"
+#include "postproc/animation.hpp"
+#include "postproc/colour_map.hpp"
 #include "postproc/xvfb.hpp"
 
 namespace gannet::postproc {
@@ -147,48 +153,126 @@ const char* field_array(RenderField f) {
   return "pressure";
 }
 
-std::string field_title(RenderField f) {
-  switch (f) {
-    case RenderField::kPressure:
-      return "pressure [Pa]";
-    case RenderField::kVelocity:
-      return "velocity [m/s]";  // its magnitude
-    case RenderField::kFragment:
-      return "fragment id [-]";
-  }
-  return {};
-}
+/// A fluid file read back, with what the renderer needs of it.
+struct FluidData {
+  vtkSmartPointer<vtkUnstructuredGrid> grid;
+  std::vector<char> particle;  ///< per node: a fluid particle (not a wall node)
+  std::vector<int> fragment;   ///< per node: its stable fragment id, -1 for none
+  std::vector<double> value;   ///< per node: p (Pa) or |u| (m/s); empty for fragments
+};
 
-vtkSmartPointer<vtkUnstructuredGrid> read_fluid(const fs::path& file, RenderField field) {
+FluidData read_fluid(const fs::path& file, RenderField field) {
   vtkNew<vtkXMLUnstructuredGridReader> reader;
   reader->SetFileName(file.c_str());
   reader->Update();
-  vtkSmartPointer<vtkUnstructuredGrid> grid = reader->GetOutput();
+  FluidData d;
+  d.grid = reader->GetOutput();
   const std::string fix = "Re-run the case to rewrite its output, or pick another run folder";
-  if (grid == nullptr) throw InputError({file.string(), 0}, "", "cannot read the fluid file", fix);
-  if (grid->GetNumberOfPoints() == 0) return grid;
-  vtkDataArray* a = grid->GetPointData()->GetArray(field_array(field));
-  if (a == nullptr)
-    throw InputError({file.string(), 0}, "",
-                     fmt::format("the fluid file has no point array '{}'", field_array(field)),
-                     fix);
-  vtkNew<vtkDoubleArray> s;
-  s->SetName(kScalarName);
-  s->SetNumberOfTuples(a->GetNumberOfTuples());
-  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i) {
-    double v = a->GetComponent(i, 0);
+  if (d.grid == nullptr)
+    throw InputError({file.string(), 0}, "", "cannot read the fluid file", fix);
+  const vtkIdType n = d.grid->GetNumberOfPoints();
+  if (n == 0) return d;
+  vtkPointData* pd = d.grid->GetPointData();
+  vtkDataArray* fragment = pd->GetArray("fragment");
+  vtkDataArray* id = pd->GetArray("id");  // absent from files older than the particle ids
+  vtkDataArray* a = field == RenderField::kFragment ? fragment : pd->GetArray(field_array(field));
+  if (a == nullptr || fragment == nullptr)
+    throw InputError(
+        {file.string(), 0}, "",
+        fmt::format("the fluid file has no point array '{}'", a ? "fragment" : field_array(field)),
+        fix);
+  d.particle.resize(static_cast<std::size_t>(n));
+  d.fragment.resize(static_cast<std::size_t>(n));
+  if (field != RenderField::kFragment) d.value.resize(static_cast<std::size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    d.fragment[k] = static_cast<int>(fragment->GetTuple1(i));
+    d.particle[k] = id ? id->GetTuple1(i) >= 0.0 : d.fragment[k] >= 0;
+    if (field == RenderField::kPressure) d.value[k] = a->GetComponent(i, 0);
     if (field == RenderField::kVelocity) {
       double m2 = 0.0;
       for (int c = 0; c < a->GetNumberOfComponents(); ++c)
         m2 += a->GetComponent(i, c) * a->GetComponent(i, c);
-      v = std::sqrt(m2);
+      d.value[k] = std::sqrt(m2);
     }
-    s->SetValue(i, v);
   }
-  grid->GetPointData()->AddArray(s);
-  return grid;
+  return d;
 }
 
+/// A lookup table of 256 colours over [lo, hi] (continuous_colours).
+vtkSmartPointer<vtkLookupTable> continuous_table(RenderField field, double lo, double hi) {
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  const std::vector<Rgb> colours = continuous_colours(field, lo, hi, 256);
+  lut->SetNumberOfTableValues(static_cast<vtkIdType>(colours.size()));
+  lut->SetTableRange(lo, hi);
+  for (std::size_t k = 0; k < colours.size(); ++k)
+    lut->SetTableValue(static_cast<vtkIdType>(k), colours[k][0], colours[k][1], colours[k][2], 1.0);
+  return lut;
+}
+
+/// A categorical table: fragment_colour(k) for the k-th stable id of `bodies`, the same in
+/// every frame; every other id maps to the NaN colour, kSmallFragmentColour.
+vtkSmartPointer<vtkLookupTable> fragment_table(const std::vector<int>& bodies) {
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  lut->IndexedLookupOn();
+  lut->SetNumberOfTableValues(std::max<vtkIdType>(1, static_cast<vtkIdType>(bodies.size())));
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const Rgb c = fragment_colour(k);
+    lut->SetTableValue(static_cast<vtkIdType>(k), c[0], c[1], c[2], 1.0);
+    lut->SetAnnotation(vtkVariant(bodies[k]), std::to_string(bodies[k]));
+  }
+  lut->SetNanColor(kSmallFragmentColour[0], kSmallFragmentColour[1], kSmallFragmentColour[2], 1.0);
+  return lut;
+}
+
+/// The fluid's triangles' outline: the edges that belong to one triangle only.
+vtkSmartPointer<vtkPolyData> boundary_edges(vtkUnstructuredGrid* grid) {
+  std::map<std::pair<vtkIdType, vtkIdType>, int> uses;
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {
+    grid->GetCellPoints(c, ids);
+    const vtkIdType m = ids->GetNumberOfIds();
+    for (vtkIdType k = 0; k < m; ++k) {
+      const vtkIdType a = ids->GetId(k), b = ids->GetId((k + 1) % m);
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  vtkNew<vtkCellArray> lines;
+  for (const auto& [edge, count] : uses)
+    if (count == 1) {
+      const vtkIdType e[2] = {edge.first, edge.second};
+      lines->InsertNextCell(2, e);
+    }
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(grid->GetPoints());
+  poly->SetLines(lines);
+  return poly;
+}
+
+/// The grid with its colouring: point scalars in the shown unit, or for fragments, cell scalars
+/// (a triangle's fragment is that of its fluid nodes), so that no colour blends across a wall.
+void set_colouring(const FluidData& d, RenderField field, double unit) {
+  if (field == RenderField::kFragment) {
+    vtkNew<vtkIntArray> s;
+    s->SetName(kScalarName);
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType c = 0; c < d.grid->GetNumberOfCells(); ++c) {
+      d.grid->GetCellPoints(c, ids);
+      int f = -1;
+      for (vtkIdType k = 0; k < ids->GetNumberOfIds() && f < 0; ++k)
+        f = d.fragment[static_cast<std::size_t>(ids->GetId(k))];
+      s->InsertNextValue(f);
+    }
+    d.grid->GetCellData()->AddArray(s);
+    return;
+  }
+  vtkNew<vtkDoubleArray> s;
+  s->SetName(kScalarName);
+  s->SetNumberOfTuples(static_cast<vtkIdType>(d.value.size()));
+  for (std::size_t k = 0; k < d.value.size(); ++k)
+    s->SetValue(static_cast<vtkIdType>(k), d.value[k] / unit);
+  d.grid->GetPointData()->AddArray(s);
+}
 vtkSmartPointer<vtkPolyData> read_targets(const fs::path& file) {
   vtkNew<vtkXMLPolyDataReader> reader;
   reader->SetFileName(file.c_str());
@@ -214,26 +298,6 @@ long nearest(const std::vector<PvdEntry>& series, double t) {
   return best;
 }
 
-struct Box {
-  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-  void add(const double b[6]) {
-    if (!(b[0] <= b[1])) return;  // empty data set
-    x0 = std::min(x0, b[0]);
-    x1 = std::max(x1, b[1]);
-    y0 = std::min(y0, b[2]);
-    y1 = std::max(y1, b[3]);
-  }
-  bool empty() const { return !(x0 <= x1); }
-};
-
-/// Runs `argv` (argv[0] a full path) with stdin from /dev/null and waits for it; returns its exit
-/// status, or -1 when it did not exit normally. Throws SubprocessError when it cannot be started.
-int run_program(const std::vector<std::string>& argv) {
-  SpawnOptions io;
-  io.in = Redirect::null();
-  return spawn(argv, io).wait().exit_code;
-}
-
 /// A "nice" scale-bar length (1, 2 or 5 x 10^k m) of at most `max_len` m.
 double nice_length(double max_len) {
   const double decade = std::pow(10.0, std::floor(std::log10(max_len)));
@@ -246,10 +310,6 @@ std::string length_label(double len_m) {
   if (len_m >= 1.0) return fmt::format("{:g} m", len_m);
   if (len_m >= 1e-3) return fmt::format("{:g} mm", len_m * 1e3);
   return fmt::format("{:g} um", len_m * 1e6);
-}
-
-fs::path frame_path(const fs::path& dir, std::size_t k) {
-  return dir / fmt::format("frame_{:05d}.png", k);
 }
 
 }  // namespace
@@ -275,6 +335,11 @@ RenderResult render_run(const RenderOptions& opt) {
       throw InputError({pvd.string(), 0}, "",
                        fmt::format("fluid.pvd lists '{}', which does not exist", e.file.string()),
                        "Re-run the case into this folder to rewrite its output");
+  if (opt.range && !((*opt.range)[0] < (*opt.range)[1]))
+    throw InputError(
+        {"--range", 0}, "",
+        fmt::format("the range [{:g}, {:g}] is empty", (*opt.range)[0], (*opt.range)[1]),
+        "Give LO,HI with LO < HI, in Pa for pressure and m/s for velocity");
   std::vector<PvdEntry> targets;
   if (fs::is_regular_file(run / "targets.pvd", ec)) {
     for (auto& e : read_pvd(run / "targets.pvd"))
@@ -284,43 +349,48 @@ RenderResult render_run(const RenderOptions& opt) {
       run / "case.resolved.toml", fs::absolute(run).lexically_normal().filename().string());
   const std::size_t every = std::max<std::size_t>(opt.every, 1);
 
-  // Pass 1: the bounds over all frames (fluid and targets) and the colour range.
-  Box box;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& e : fluid) {
-    const auto grid = read_fluid(e.file, opt.field);
-    if (grid->GetNumberOfPoints() == 0) continue;
-    double b[6];
-    grid->GetBounds(b);
-    box.add(b);
-    double r[2];
-    grid->GetPointData()->GetArray(kScalarName)->GetRange(r);
-    if (std::isfinite(r[0])) lo = std::min(lo, r[0]);
-    if (std::isfinite(r[1])) hi = std::max(hi, r[1]);
+  // Pass 1, over the frames to render: where the fluid's particles are, the field's magnitudes
+  // for the robust range, and each fragment's largest particle count.
+  std::vector<double> xs, ys, magnitudes;
+  std::map<int, int> largest;  // stable id -> its most particles in a frame
+  for (std::size_t i = 0; i < fluid.size(); i += every) {
+    const FluidData d = read_fluid(fluid[i].file, opt.field);
+    std::map<int, int> count;
+    for (vtkIdType k = 0; k < d.grid->GetNumberOfPoints(); ++k) {
+      const auto j = static_cast<std::size_t>(k);
+      if (!d.particle[j]) continue;
+      double x[3];
+      d.grid->GetPoint(k, x);
+      xs.push_back(x[0]), ys.push_back(x[1]);
+      if (!d.value.empty() && std::isfinite(d.value[j])) magnitudes.push_back(std::abs(d.value[j]));
+      if (d.fragment[j] >= 0) ++count[d.fragment[j]];
+    }
+    for (const auto& [id, n] : count) largest[id] = std::max(largest[id], n);
   }
-  for (const auto& e : targets) {
-    double b[6];
-    read_targets(e.file)->GetBounds(b);
-    box.add(b);
-  }
-  if (box.empty())
+  if (xs.empty())
     throw InputError({pvd.string(), 0}, "", "every frame of fluid.pvd is empty",
-                     "Render a run whose fluid has nodes");
-  if (!(lo <= hi)) lo = hi = 0.0;
-  if (hi - lo <= 1e-12 * std::max(1.0, std::abs(hi))) {  // a flat field: give the bar a span
-    const double pad =
-        opt.field == RenderField::kFragment ? 0.5 : std::max(1.0, std::abs(hi) * 0.05);
-    lo -= pad;
-    hi += pad;
-  }
+                     "Render a run whose fluid has particles");
+  const ColourScale scale_bar = make_colour_scale(opt.field, opt.range, quantile(magnitudes, 0.99));
+  std::vector<int> bodies;
+  for (const auto& [id, n] : largest)
+    if (n >= kBodyParticles) bodies.push_back(id);
 
-  // The world-to-pixel map: the union box fitted into the plot area, aspect kept.
-  const int W = opt.width, H = opt.height;
-  const double left = 60, right = 250, top = 90, bottom = 100;  // px kept for text and the bars
-  const double plot_w = W - left - right, plot_h = H - top - bottom;
-  const double dx = std::max(box.x1 - box.x0, 1e-9), dy = std::max(box.y1 - box.y0, 1e-9);
+  // The view: where the fluid is over the frames, stray drops left out, and a margin.
+  double x0 = quantile(xs, 0.002), x1 = quantile(xs, 0.998);
+  double y0 = quantile(ys, 0.002), y1 = quantile(ys, 0.998);
+  const double margin = 0.08 * std::max({x1 - x0, y1 - y0, 1e-6});
+  x0 -= margin, x1 += margin, y0 -= margin, y1 += margin;
+  const int H = std::max(240, opt.height / 2 * 2);
+  const double left = 40, right = opt.field == RenderField::kFragment ? 200 : 190, top = 86,
+               bottom = 74;  // px kept for the text, the colour bar or legend, the scale bar
+  const double plot_h = H - top - bottom;
+  const double dx = x1 - x0, dy = y1 - y0;
+  const int W = opt.width > 0 ? std::max(2, opt.width / 2 * 2)
+                              : 2 * static_cast<int>(std::lround(std::clamp(
+                                        0.5 * (left + right + plot_h * dx / dy), 320.0, 800.0)));
+  const double plot_w = W - left - right;
   const double scale = std::min(plot_w / dx, plot_h / dy);  // px per m
-  const double cx = 0.5 * (box.x0 + box.x1), cy = 0.5 * (box.y0 + box.y1);
+  const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
   const double origin_col = left + 0.5 * plot_w - scale * cx;
   const double origin_row = top + 0.5 * plot_h + scale * cy;  // rows counted from the top
 
@@ -335,49 +405,80 @@ RenderResult render_run(const RenderOptions& opt) {
                   "  \"origin_px\": [{:.17g}, {:.17g}],\n"
                   "  \"mapping\": \"column = origin_px[0] + scale * x; row from top = origin_px[1] "
                   "- scale * y\",\n"
-                  "  \"field\": \"{}\",\n  \"range\": [{:.17g}, {:.17g}]\n}}\n",
-                  W, H, scale, origin_col, origin_row, field_array(opt.field), lo, hi));
+                  "  \"field\": \"{}\",\n  \"range\": [{:.17g}, {:.17g}],\n"
+                  "  \"fragments_coloured\": [{}]\n}}\n",
+                  W, H, scale, origin_col, origin_row, field_array(opt.field), scale_bar.lo,
+                  scale_bar.hi, fmt::join(bodies, ", ")));
 
   // The scene, built once; each frame swaps the data in.
   const ScopedDisplay display;  // before any window: VTK aborts without an X server
-  vtkNew<vtkLookupTable> lut;
-  lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high)
-  lut->SetSaturationRange(1.0, 1.0);
-  lut->SetValueRange(0.9, 0.9);
-  lut->SetNumberOfTableValues(
-      opt.field == RenderField::kFragment
-          ? std::clamp<int>(static_cast<int>(std::lround(hi - lo)) + 1, 2, 256)
-          : 256);
-  lut->SetTableRange(lo, hi);
-  lut->Build();
+  const bool categorical = opt.field == RenderField::kFragment;
+  const vtkSmartPointer<vtkLookupTable> lut =
+      categorical ? fragment_table(bodies)
+                  : continuous_table(opt.field, scale_bar.lo / scale_bar.unit,
+                                     scale_bar.hi / scale_bar.unit);
 
   vtkNew<vtkDataSetMapper> fluid_mapper;
   fluid_mapper->SetLookupTable(lut);
-  fluid_mapper->SetScalarModeToUsePointFieldData();
+  if (categorical) {
+    fluid_mapper->SetScalarModeToUseCellFieldData();
+  } else {
+    fluid_mapper->SetScalarModeToUsePointFieldData();
+    fluid_mapper->SetScalarRange(scale_bar.lo / scale_bar.unit, scale_bar.hi / scale_bar.unit);
+    fluid_mapper->SetInterpolateScalarsBeforeMapping(true);
+  }
   fluid_mapper->SelectColorArray(kScalarName);
-  fluid_mapper->SetScalarRange(lo, hi);
-  fluid_mapper->UseLookupTableScalarRangeOff();
+  fluid_mapper->UseLookupTableScalarRangeOn();
   fluid_mapper->ScalarVisibilityOn();
-  fluid_mapper->SetInterpolateScalarsBeforeMapping(opt.field != RenderField::kFragment);
   vtkNew<vtkActor> fluid_actor;
   fluid_actor->SetMapper(fluid_mapper);
   fluid_actor->GetProperty()->LightingOff();
   fluid_actor->GetProperty()->SetAmbient(1.0);
   fluid_actor->GetProperty()->SetDiffuse(0.0);
 
+  const double depth = 1e-3 * std::max(dx, dy);  // what is drawn in front of the fluid
+  vtkNew<vtkPolyDataMapper> outline_mapper;
+  outline_mapper->ScalarVisibilityOff();
+  vtkNew<vtkActor> outline_actor;
+  outline_actor->SetMapper(outline_mapper);
+  outline_actor->GetProperty()->SetColor(0.25, 0.25, 0.25);
+  outline_actor->GetProperty()->SetLineWidth(1.0);
+  outline_actor->GetProperty()->LightingOff();
+  outline_actor->SetPosition(0.0, 0.0, 0.5 * depth);
+
   vtkNew<vtkPolyDataMapper> target_mapper;
   target_mapper->ScalarVisibilityOff();
   vtkNew<vtkActor> target_actor;
   target_actor->SetMapper(target_mapper);
-  target_actor->GetProperty()->SetColor(0.12, 0.12, 0.12);
+  target_actor->GetProperty()->SetColor(0.1, 0.1, 0.1);
   target_actor->GetProperty()->SetLineWidth(3.0);
   target_actor->GetProperty()->LightingOff();
-  target_actor->SetPosition(0.0, 0.0, 1e-3 * std::max(dx, dy));  // in front of the fluid
+  target_actor->SetPosition(0.0, 0.0, depth);
 
+  // The same outline's nodes as round dots of the line's width, which close the notches VTK's
+  // wide lines leave where two segments meet at an angle.
+  vtkNew<vtkActor> target_joints;
+  target_joints->SetMapper(target_mapper);
+  target_joints->GetProperty()->SetColor(0.1, 0.1, 0.1);
+  target_joints->GetProperty()->SetRepresentationToPoints();
+  target_joints->GetProperty()->SetPointSize(3.0);
+  target_joints->GetProperty()->RenderPointsAsSpheresOn();
+  target_joints->GetProperty()->LightingOff();
+  target_joints->SetPosition(0.0, 0.0, depth);
+
+  // Two layers: the scene in the plot area only, so that a long target ends at its edge, and
+  // the annotations (title, time, colour bar or legend, scale bar) around it.
+  vtkNew<vtkRenderer> scene;
+  scene->SetLayer(1);
+  scene->SetViewport(left / W, bottom / H, (W - right) / W, (H - top) / H);
+  scene->UseFXAAOn();  // anti-aliased edges: the offscreen window has no multisampling
+  scene->AddActor(fluid_actor);
+  scene->AddActor(outline_actor);
+  scene->AddActor(target_actor);
+  scene->AddActor(target_joints);
   vtkNew<vtkRenderer> renderer;
+  renderer->SetLayer(0);
   renderer->SetBackground(1.0, 1.0, 1.0);
-  renderer->AddActor(fluid_actor);
-  renderer->AddActor(target_actor);
 
   auto text = [&](int size, bool bold) {
     vtkNew<vtkTextActor> t;
@@ -388,41 +489,81 @@ RenderResult render_run(const RenderOptions& opt) {
     renderer->AddViewProp(t);
     return vtkSmartPointer<vtkTextActor>(t.GetPointer());
   };
-  const auto title = text(26, true);
+  const auto title = text(24, true);
   title->SetInput(case_name.c_str());
-  title->SetDisplayPosition(static_cast<int>(left), H - 42);
+  title->SetDisplayPosition(static_cast<int>(left), H - 38);
   const auto clock = text(22, false);
-  clock->SetDisplayPosition(static_cast<int>(left), H - 74);
+  clock->SetDisplayPosition(static_cast<int>(left), H - 70);
 
-  vtkNew<vtkScalarBarActor> bar;
-  bar->SetLookupTable(lut);
-  bar->SetTitle(field_title(opt.field).c_str());
-  bar->SetNumberOfLabels(opt.field == RenderField::kFragment
-                             ? std::clamp<int>(static_cast<int>(std::lround(hi - lo)) + 1, 2, 6)
-                             : 6);
-  bar->SetLabelFormat(opt.field == RenderField::kFragment ? "%.0f" : "%-#.4g");
-  bar->UnconstrainedFontSizeOn();
-  bar->GetTitleTextProperty()->SetColor(0.0, 0.0, 0.0);
-  bar->GetTitleTextProperty()->SetFontSize(20);
-  bar->GetTitleTextProperty()->SetBold(true);
-  bar->GetTitleTextProperty()->SetItalic(false);
-  bar->GetTitleTextProperty()->ShadowOff();
-  bar->GetLabelTextProperty()->SetColor(0.0, 0.0, 0.0);
-  bar->GetLabelTextProperty()->SetFontSize(18);
-  bar->GetLabelTextProperty()->SetItalic(false);
-  bar->GetLabelTextProperty()->ShadowOff();
-  bar->GetPositionCoordinate()->SetCoordinateSystemToDisplay();
-  bar->GetPositionCoordinate()->SetValue(W - right + 30, bottom);
-  bar->GetPosition2Coordinate()->SetCoordinateSystemToDisplay();
-  bar->GetPosition2Coordinate()->SetValue(right - 50, H - top - bottom);
-  bar->SetMaximumWidthInPixels(static_cast<int>(right - 50));
-  bar->SetBarRatio(0.25);
-  bar->SetVerticalTitleSeparation(16);
-  renderer->AddViewProp(bar);
+  if (categorical) {
+    // A legend of swatches: one per coloured fragment, and the grey of the small ones.
+    const auto heading = text(20, true);
+    heading->SetInput("fragment (id)");
+    heading->SetDisplayPosition(static_cast<int>(W - right + 16), static_cast<int>(H - top + 6));
+    std::vector<std::pair<std::string, std::array<double, 3>>> entries;
+    for (const int id : bodies) {
+      std::array<double, 3> rgb{};
+      lut->GetColor(id, rgb.data());
+      entries.emplace_back(std::to_string(id), rgb);
+    }
+    const double* nan = lut->GetNanColor();  // RGBA
+    entries.emplace_back(fmt::format("< {} particles", kBodyParticles),
+                         std::array<double, 3>{nan[0], nan[1], nan[2]});
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      const double x = W - right + 18, y = H - top - 28.0 * static_cast<double>(k + 1), side = 18;
+      vtkNew<vtkPoints> corners;
+      for (const auto& [u, v] : {std::pair{0.0, 0.0}, {side, 0.0}, {side, side}, {0.0, side}})
+        corners->InsertNextPoint(x + u, y + v, 0.0);
+      vtkNew<vtkCellArray> quad;
+      const vtkIdType q[4] = {0, 1, 2, 3};
+      quad->InsertNextCell(4, q);
+      vtkNew<vtkPolyData> square;
+      square->SetPoints(corners);
+      square->SetPolys(quad);
+      vtkNew<vtkPolyDataMapper2D> square_mapper;
+      square_mapper->SetInputData(square);
+      vtkNew<vtkActor2D> swatch;
+      swatch->SetMapper(square_mapper);
+      swatch->GetProperty()->SetColor(entries[k].second.data());
+      renderer->AddViewProp(swatch);
+      const auto label = text(18, false);
+      label->SetInput(entries[k].first.c_str());
+      label->SetDisplayPosition(static_cast<int>(x + side + 10), static_cast<int>(y));
+    }
+  } else {
+    vtkNew<vtkScalarBarActor> bar;
+    bar->SetLookupTable(lut);
+    bar->SetTitle(scale_bar.title.c_str());
+    bar->UnconstrainedFontSizeOn();
+    bar->GetTitleTextProperty()->SetColor(0.0, 0.0, 0.0);
+    bar->GetTitleTextProperty()->SetFontSize(20);
+    bar->GetTitleTextProperty()->SetBold(true);
+    bar->GetTitleTextProperty()->SetItalic(false);
+    bar->GetTitleTextProperty()->ShadowOff();
+    bar->GetLabelTextProperty()->SetColor(0.0, 0.0, 0.0);
+    bar->GetLabelTextProperty()->SetFontSize(18);
+    bar->GetLabelTextProperty()->SetItalic(false);
+    bar->GetLabelTextProperty()->SetBold(false);
+    bar->GetLabelTextProperty()->ShadowOff();
+    vtkNew<vtkDoubleArray> ticks;
+    for (const double t : scale_bar.ticks) ticks->InsertNextValue(t);
+    bar->SetUseCustomLabels(true);
+    bar->SetCustomLabels(ticks);
+    bar->SetLabelFormat("%g");
+    bar->SetDrawAnnotations(false);
+    bar->GetPositionCoordinate()->SetCoordinateSystemToDisplay();
+    bar->GetPositionCoordinate()->SetValue(W - right + 30, bottom);
+    bar->GetPosition2Coordinate()->SetCoordinateSystemToDisplay();
+    bar->GetPosition2Coordinate()->SetValue(right - 50, H - top - bottom);
+    bar->SetMaximumWidthInPixels(static_cast<int>(right - 50));
+    bar->SetBarRatio(0.22);
+    bar->SetVerticalTitleSeparation(14);
+    renderer->AddViewProp(bar);
+  }
 
   // The scale bar, in display coordinates (pixels from the bottom left).
   const double bar_len = nice_length(0.3 * plot_w / scale);
-  const double bar_px = bar_len * scale, bx = left, by = 40, tick = 8;
+  const double bar_px = bar_len * scale, bx = left, by = 32, tick = 8;
   vtkNew<vtkPoints> sp;
   sp->InsertNextPoint(bx, by, 0);
   sp->InsertNextPoint(bx + bar_px, by, 0);
@@ -449,34 +590,49 @@ RenderResult render_run(const RenderOptions& opt) {
   scale_text->SetInput(length_label(bar_len).c_str());
   scale_text->SetDisplayPosition(static_cast<int>(bx + bar_px + 14), static_cast<int>(by - 9));
 
-  vtkCamera* cam = renderer->GetActiveCamera();
+  vtkCamera* cam = scene->GetActiveCamera();
   cam->ParallelProjectionOn();
-  const double focal_x = (0.5 * W - origin_col) / scale, focal_y = (origin_row - 0.5 * H) / scale;
   const double dist = 10.0 * std::max(dx, dy);
-  cam->SetFocalPoint(focal_x, focal_y, 0.0);
-  cam->SetPosition(focal_x, focal_y, dist);
+  cam->SetFocalPoint(cx, cy, 0.0);
+  cam->SetPosition(cx, cy, dist);
   cam->SetViewUp(0.0, 1.0, 0.0);
-  cam->SetParallelScale(0.5 * H / scale);
+  cam->SetParallelScale(0.5 * plot_h / scale);
   cam->SetClippingRange(0.5 * dist, 1.5 * dist);
 
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(1);
   window->SetSize(W, H);
   window->SetMultiSamples(0);
+  window->SetNumberOfLayers(2);
   window->AddRenderer(renderer);
+  window->AddRenderer(scene);
+
+  // The time's decimals: one more than the frames' spacing in ms needs (0.1 ms: "2.70 ms").
+  double spacing_ms = std::numeric_limits<double>::infinity();
+  for (std::size_t i = every; i < fluid.size(); i += every)
+    if (fluid[i].time_s > fluid[i - every].time_s)
+      spacing_ms = std::min(spacing_ms, 1e3 * (fluid[i].time_s - fluid[i - every].time_s));
+  const int decimals =
+      std::isfinite(spacing_ms)
+          ? std::clamp(static_cast<int>(std::ceil(-std::log10(spacing_ms) - 1e-9)) + 1, 0, 4)
+          : 2;
 
   RenderResult result;
   for (std::size_t i = 0; i < fluid.size(); i += every) {
-    const auto grid = read_fluid(fluid[i].file, opt.field);
-    fluid_mapper->SetInputData(grid);
+    const FluidData d = read_fluid(fluid[i].file, opt.field);
+    set_colouring(d, opt.field, scale_bar.unit);
+    fluid_mapper->SetInputData(d.grid);
+    outline_mapper->SetInputData(boundary_edges(d.grid));
     const long ti = nearest(targets, fluid[i].time_s);
     if (ti >= 0) {
       target_mapper->SetInputData(read_targets(targets[static_cast<std::size_t>(ti)].file));
       target_actor->VisibilityOn();
+      target_joints->VisibilityOn();
     } else {
       target_actor->VisibilityOff();
+      target_joints->VisibilityOff();
     }
-    clock->SetInput(fmt::format("t = {:.3f} ms", fluid[i].time_s * 1e3).c_str());
+    clock->SetInput(fmt::format("t = {:.{}f} ms", fluid[i].time_s * 1e3, decimals).c_str());
     window->Render();
 
     vtkNew<vtkWindowToImageFilter> grab;
@@ -484,7 +640,7 @@ RenderResult render_run(const RenderOptions& opt) {
     grab->SetInputBufferTypeToRGB();
     grab->ReadFrontBufferOff();
     grab->Update();
-    const fs::path png = frame_path(out_dir, result.frames);
+    const fs::path png = frame_file(out_dir, result.frames);
     write_atomically_with(png, [&](const fs::path& tmp) {
       vtkNew<vtkPNGWriter> writer;
       writer->SetFileName(tmp.c_str());
@@ -496,66 +652,10 @@ RenderResult render_run(const RenderOptions& opt) {
     ++result.frames;
   }
   // Frames of an earlier, longer render would join the animation: remove them.
-  for (std::size_t k = result.frames; fs::exists(frame_path(out_dir, k), ec); ++k)
-    fs::remove(frame_path(out_dir, k), ec);
+  for (std::size_t k = result.frames; fs::exists(frame_file(out_dir, k), ec); ++k)
+    fs::remove(frame_file(out_dir, k), ec);
 
-  if (!opt.animate) return result;
-  if (const std::string ffmpeg = find_on_path("ffmpeg"); !ffmpeg.empty()) {
-    const fs::path mp4 = out_dir / "animation.mp4";
-    try {
-      write_atomically_with(mp4, [&](const fs::path& tmp) {
-        const int rc = run_program({ffmpeg,
-                                    "-y",
-                                    "-loglevel",
-                                    "error",
-                                    "-nostdin",
-                                    "-framerate",
-                                    "25",
-                                    "-i",
-                                    (out_dir / "frame_%05d.png").string(),
-                                    "-frames:v",
-                                    std::to_string(result.frames),
-                                    "-c:v",
-                                    "libx264",
-                                    "-pix_fmt",
-                                    "yuv420p",
-                                    "-r",
-                                    "25",
-                                    "-f",
-                                    "mp4",
-                                    tmp.string()});
-        if (rc != 0) throw std::runtime_error(fmt::format("ffmpeg exited with status {}", rc));
-      });
-      result.animation = mp4;
-    } catch (const std::exception& e) {
-      std::cerr << fmt::format("gannet: warning: no animation.mp4: {}; the frames are in {}\n",
-                               e.what(), out_dir.string());
-    }
-  } else if (const std::string convert = find_on_path("convert"); !convert.empty()) {
-    const fs::path gif = out_dir / "animation.gif";
-    try {
-      write_atomically_with(gif, [&](const fs::path& tmp) {
-        std::vector<std::string> args{convert, "-delay", "4", "-loop", "0"};
-        for (std::size_t k = 0; k < result.frames; ++k)
-          args.push_back(frame_path(out_dir, k).string());
-        args.push_back("gif:" + tmp.string());
-        const int rc = run_program(args);
-        if (rc != 0 || !fs::is_regular_file(tmp))
-          throw std::runtime_error(fmt::format("convert exited with status {}", rc));
-      });
-      result.animation = gif;
-      std::cerr << "gannet: ffmpeg is not installed, so the animation is a GIF; for an MP4: "
-                   "apt-get install ffmpeg\n";
-    } catch (const std::exception& e) {
-      std::cerr << fmt::format(
-          "gannet: warning: no animation: {}. For an MP4, install ffmpeg: apt-get install ffmpeg\n",
-          e.what());
-    }
-  } else {
-    std::cerr
-        << "gannet: no animation written: neither ffmpeg nor ImageMagick's convert is on PATH. "
-           "Install it with: apt-get install ffmpeg\n";
-  }
+  if (opt.animate) result.animation = write_animation(out_dir, result.frames);
   return result;
 }
 
