@@ -119,7 +119,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   make_first_guess_valid(fields, mesh, P, it, old_walls, walls, dt);
   const WallFriction friction =
       def_.wall_condition == WallCondition::no_slip
-          ? boundary_layer_friction(mesh, walls, tangents, next.wall_wet_time, def_, dt)
+          ? boundary_layer_friction(mesh, P, walls, tangents, next.wall_wet_time, def_, dt)
           : WallFriction{};
   Eigen::VectorXd sol = dofs.to_vector(it.ux, it.uy, p_start);
 
@@ -131,7 +131,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     shift_to_carried_momentum(fields, mesh, P,
                               lumped_masses(mesh, fields.x, fields.y, def_.density));
     system.assemble(mesh, dofs, fields, element_params, volume_change, k, schur && k == 0,
-                    friction.k.empty() ? nullptr : &friction);
+                    friction.on_particles.empty() ? nullptr : &friction);
     stats.seconds_assemble += seconds_since(clock);
 
     clock = Clock::now();
@@ -151,6 +151,8 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   shift_to_carried_momentum(fields, mesh, P, masses);
   compute_loads(mesh, fields, element_params, it.ux, it.uy, it.pr, def_.picard_max_iterations,
                 next.loads);
+  for (std::size_t j = 0; j < friction.on_walls.size(); ++j)
+    next.loads.fx[j] += friction.on_walls[j].x, next.loads.fy[j] += friction.on_walls[j].y;
   if (slip) next.wall_slip = end_slip(walls, tangents, next.loads.wet, it.ux, it.uy, np);
   for (std::size_t j = 0; j < nw; ++j)
     next.wall_wet_time[j] = next.loads.wet[j] ? next.wall_wet_time[j] + dt : 0.0;

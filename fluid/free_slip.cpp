@@ -18,8 +18,10 @@ std::vector<Vec2> wall_tangents(const WallNodes& w) {
     if (len <= 0.0) continue;
     d = (1.0 / len) * d;
     for (int j : s) {
-      if (count[j] == 0) first[j] = d;
-      else if (dot(first[j], d) < kCornerCosine) corner[j] = 1;
+      if (count[j] == 0)
+        first[j] = d;
+      else if (dot(first[j], d) < kCornerCosine)
+        corner[j] = 1;
       ++count[j];
       sum[j] = sum[j] + d;
     }
@@ -107,28 +109,55 @@ std::vector<double> end_slip(const WallNodes& walls, const std::vector<Vec2>& ta
   return slip;
 }
 
-WallFriction boundary_layer_friction(const Mesh& mesh, const WallNodes& walls,
+WallFriction boundary_layer_friction(const Mesh& mesh, const Particles& P, const WallNodes& walls,
                                      const std::vector<Vec2>& tangents,
                                      const std::vector<double>& wet_time, const FluidDef& def,
                                      double dt) {
   const std::size_t nw = walls.size(), np = mesh.particle_count;
   WallFriction f;
-  f.k.assign(nw, 0.0);
-  f.wall_t.assign(nw, 0.0);
+  f.on_particles.assign(np, Vec2{0.0, 0.0});
+  f.on_walls.assign(nw, Vec2{0.0, 0.0});
   std::vector<double> length(nw, 0.0);  // half the length of each node's segments, m
   for (const auto& s : walls.segments) {
     const double half =
         0.5 * std::hypot(walls.x[s[1]] - walls.x[s[0]], walls.y[s[1]] - walls.y[s[0]]);
     length[s[0]] += half, length[s[1]] += half;
   }
+  // The outer flow of each node's layer: the mean tangential velocity, relative to the wall, of
+  // the particles it shares triangles with (once per triangle), at t^n.
+  std::vector<double> slip(nw, 0.0), count(nw, 0.0);
+  auto relative = [&](std::size_t j, int p) {
+    return tangents[j].x * (P.vx[p] - walls.vx[j]) + tangents[j].y * (P.vy[p] - walls.vy[j]);
+  };
+  for (const auto& t : mesh.triangles)
+    for (int a : t) {
+      if (!mesh.is_wall(a)) continue;
+      const std::size_t j = a - np;
+      for (int b : t)
+        if (!mesh.is_wall(b)) slip[j] += relative(j, b), count[j] += 1.0;
+    }
   const double nu = def.viscosity / def.density;
+  std::vector<Vec2> force(nw, Vec2{0.0, 0.0});  // on the fluid, N/m
   for (std::size_t j = 0; j < nw; ++j) {
-    if (!mesh.in_element[np + j]) continue;
-    const double delta =
-        std::min(def.spacing, std::sqrt(std::numbers::pi * nu * std::max(wet_time[j], dt)));
-    f.k[j] = def.viscosity * length[j] / delta;
-    f.wall_t[j] = tangents[j].x * walls.vx[j] + tangents[j].y * walls.vy[j];
+    if (count[j] == 0.0 || (tangents[j].x == 0.0 && tangents[j].y == 0.0)) continue;
+    // Over the step from wet time t to t + dt, Stokes' shear mu u / sqrt(pi nu t) gives the
+    // impulse 2 mu u (sqrt(t + dt) - sqrt(t)) / sqrt(pi nu): the step's mean shear is mu u over
+    // this delta (sqrt(pi nu t) once t >> dt; the first step's, sqrt(pi nu dt) / 2).
+    const double t = wet_time[j];
+    const double delta = std::min(def.spacing, std::sqrt(std::numbers::pi * nu) * dt /
+                                                   (2.0 * (std::sqrt(t + dt) - std::sqrt(t))));
+    const double shear = def.viscosity * (slip[j] / count[j]) / delta;  // Pa
+    force[j] = (-shear * length[j]) * tangents[j];
+    f.on_walls[j] = -1.0 * force[j];
   }
+  for (const auto& t : mesh.triangles)
+    for (int a : t) {
+      if (!mesh.is_wall(a)) continue;
+      const std::size_t j = a - np;
+      if (count[j] == 0.0) continue;
+      for (int b : t)
+        if (!mesh.is_wall(b)) f.on_particles[b] = f.on_particles[b] + (1.0 / count[j]) * force[j];
+    }
   return f;
 }
 

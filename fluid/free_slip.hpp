@@ -37,10 +37,15 @@ void add_departure_slip(NodalFields& fields, std::vector<double>& ux, std::vecto
                         const WallLoads& old_loads, const std::vector<double>& last_slip,
                         const std::vector<Vec2>& tangents, double dt);
 
-/// The modelled no slip's boundary layer (Stokes' first problem): at each wet wall node, the
-/// shear mu u_rel / delta with delta = sqrt(pi nu t), t its wet time (at least dt, s), capped at
-/// the spacing h, over half its segments' length at t^{n+1}.
-WallFriction boundary_layer_friction(const Mesh& mesh, const WallNodes& walls,
+/// The modelled no slip's boundary layer (Stokes' first problem). At each wet sliding wall
+/// node, the shear mu u / delta over half its segments' length at t^{n+1}, u the tangential
+/// velocity relative to the wall of the particles it shares triangles with at t^n (the flow
+/// outside the layer), and delta such that the step's impulse is that of Stokes' shear
+/// mu u / sqrt(pi nu t) from the node's wet time t (s, wet_time) to t + dt: about
+/// sqrt(pi nu t), capped at the spacing h. The shear brakes those particles (in equal parts per
+/// triangle) and pulls the wall along: the layer, far thinner than h, is the particles' fluid.
+/// Explicit in u: k dt / m under 1e-2 for water at h = 1 mm and dt = 1 ms.
+WallFriction boundary_layer_friction(const Mesh& mesh, const Particles& P, const WallNodes& walls,
                                      const std::vector<Vec2>& tangents,
                                      const std::vector<double>& wet_time, const FluidDef& def,
                                      double dt);

@@ -270,11 +270,10 @@ void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalField
     }
   }
   if (friction == nullptr) return;
-  for (std::size_t w = 0; w < friction->k.size(); ++w) {
-    const NodeDofs& d = dofs.nodes[mesh.particle_count + w];
-    if (!d.rotated || d.u[0] < 0 || !(friction->k[w] > 0.0)) continue;
-    a_.coeffRef(d.u[0], d.u[0]) += friction->k[w];
-    b_[d.u[0]] += friction->k[w] * friction->wall_t[w];
+  for (std::size_t n = 0; n < friction->on_particles.size(); ++n) {
+    const NodeDofs& d = dofs.nodes[n];
+    if (d.u[0] >= 0) b_[d.u[0]] += friction->on_particles[n].x;
+    if (d.u[1] >= 0) b_[d.u[1]] += friction->on_particles[n].y;
   }
 }
 

@@ -62,11 +62,12 @@ struct NodalFields {
 ElementSystem element_system(const std::array<int, 3>& t, const NodalFields& f,
                              const ElementParams& q, int iteration);
 
-/// A tangential friction on the sliding wall nodes: the force -k_j (u_t - wall_t_j) on the fluid
-/// at wall node j, along its tangent.
+/// The wall shear of a modelled boundary layer (free_slip.hpp, boundary_layer_friction): a
+/// force on each particle next to a sliding wall node, and the equal and opposite force on the
+/// wall nodes, N/m (per metre of depth).
 struct WallFriction {
-  std::vector<double> k;       ///< per wall node, N s/m per m of depth (0: none)
-  std::vector<double> wall_t;  ///< the wall's tangential velocity there, m/s
+  std::vector<Vec2> on_particles;  ///< per particle, on the fluid
+  std::vector<Vec2> on_walls;      ///< per wall node, on the wall
 };
 
 /// The monolithic matrix and right side on a fixed pattern, built once per remesh, and the
@@ -84,7 +85,7 @@ class PspgSystem {
   /// built). `area_change` holds, per element, the area change over the step that its
   /// continuity rows impose, m^2: (q, div u) = (q, s) with s its rate over the element's area
   /// (the mass correction); empty for none. Throws NumericalError on an inverted element.
-  /// `friction`, when given, adds its wall nodes' tangential friction.
+  /// `friction`, when given, adds its forces on the particles to their momentum rows.
   void assemble(const Mesh& mesh, const DofMap& dofs, const NodalFields& f, const ElementParams& q,
                 const std::vector<double>& area_change, int iteration, bool schur,
                 const WallFriction* friction = nullptr);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <set>
 
 #include "fluid/fluid_solver.hpp"
@@ -163,4 +165,53 @@ TEST(FluidFlows, FreeSlipWallLetsTheFluidSlideAtItsSpeed) {
   EXPECT_GT(wet, 15);  // the block did touch the plate
   EXPECT_LT(slide_along_plate(WallCondition::no_slip, pmax, wet), (1.0 - 1e-3) * U);
   EXPECT_GT(wet, 15);
+}
+
+// Stokes' first problem: fluid sliding at U over a plate feels the shear mu U / sqrt(pi nu t),
+// t the time since the plate was wetted, so each metre of plate takes the impulse
+// 2 mu U sqrt(t / (pi nu)). The modelled no slip ("no_slip") puts that layer, far thinner than
+// h, on the sliding wall nodes. A block 30 h long and 4 h tall, h = 1 cm, slides at 1 m/s, its
+// lowest row h/2 above the plate, for 10 steps (33 ms, a boundary layer of 0.32 mm): the plate
+// nodes wet through the whole run take the impulse of Stokes' solution within 2% (the block's
+// lowest row slows by about 1%, which lowers the shear: 1.4% low), and the particles lose what
+// the plate takes, within 2%.
+TEST(FluidFlows, ModelledNoSlipShearIsStokesFirstProblem) {
+  const double h = 0.01, U = 1.0, dt = h / (3 * U);
+  const WallNodes plate = polyline({{-0.5, 0.0}, {0.5, 0.0}}, h);
+  FluidDef def = water(h, U);
+  def.contact_distance = 0.6;
+  ASSERT_EQ(def.wall_condition, WallCondition::no_slip);
+  FluidSolver fluid(def, block(30, 4, h, -0.15, 0.5 * h, U, 0.0));
+  fluid.initialize(plate);
+  const double p0 = fluid.momentum().x;  // N s/m
+  std::vector<char> always(plate.size(), 1);
+  std::vector<double> impulse(plate.size(), 0.0);  // on each plate node, N s/m
+  const int steps = 10;
+  for (int s = 0; s < steps; ++s) {
+    fluid.step(dt, plate);
+    const WallLoads& loads = fluid.wall_loads();
+    for (std::size_t j = 0; j < plate.size(); ++j) {
+      always[j] = always[j] && loads.wet[j];
+      impulse[j] += dt * loads.fx[j];
+    }
+  }
+  const double t = steps * dt, nu = def.viscosity / def.density;
+  const double stokes =
+      2.0 * def.viscosity * U * std::sqrt(t / (std::numbers::pi * nu));  // N s/m^2
+  double taken = 0.0, total = 0.0, length = 0.0;
+  for (std::size_t j = 0; j < plate.size(); ++j) {
+    total += impulse[j];
+    if (!always[j] || j == 0 || j + 1 == plate.size()) continue;
+    taken += impulse[j], length += h;
+  }
+  ASSERT_GT(length, 20 * h);
+  EXPECT_NEAR(taken, stokes * length, 0.02 * stokes * length)
+      << "over " << length << " m of plate wet for " << t << " s";
+  // The particles lose what the plate takes, but for what the sliding wall nodes' own share of
+  // the mass (a third of each wall triangle) gains or loses on the way: 1.1% of it here.
+  EXPECT_NEAR(p0 - fluid.momentum().x, total, 0.02 * total);
+  std::printf(
+      "plate impulse over %.2f m wet for %.4f s: %.6g N s/m, Stokes %.6g N s/m; the fluid "
+      "lost %.6g N s/m\n",
+      length, t, taken, stokes * length, p0 - fluid.momentum().x);
 }
