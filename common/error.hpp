@@ -1,7 +1,8 @@
 #pragma once
-// The two tiers of errors: a user error for bad input, exit code 2; a numerical
-// failure that a smaller time step did not cure, exit code 3; and GANNET_ASSERT for internal
-// invariants, checked in debug builds only.
+// The tiers of errors: a user error for bad input, exit code 2; a numerical failure that a
+// smaller time step did not cure, exit code 3; a failure of the environment (a full disk, a
+// missing program, no memory), exit code 4; and GANNET_ASSERT for internal invariants, checked
+// in debug builds only. Anything else is a bug, exit code 1.
 
 #include <cassert>
 #include <stdexcept>
@@ -36,8 +37,24 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Process exit codes of the gannet command (docs/design.md).
-enum ExitCode : int { kExitSuccess = 0, kExitFailure = 1, kExitBadInput = 2, kExitNumerical = 3 };
+/// The environment failed, not the input nor gannet: a full disk or a read-only folder during a
+/// run, a program that is not installed (Xvfb), memory that ran out. Exit code 4. The message
+/// names what failed and says how to fix it.
+class EnvironmentError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Process exit codes of the gannet command (README, "The command line").
+enum ExitCode : int {
+  kExitSuccess = 0,
+  kExitFailure = 1,        ///< an internal error: a bug
+  kExitBadInput = 2,       ///< InputError
+  kExitNumerical = 3,      ///< NumericalError, after the retries
+  kExitEnvironment = 4,    ///< EnvironmentError
+  kExitInterrupted = 130,  ///< SIGINT: a checkpoint was written at the end of the step
+  kExitTerminated = 143,   ///< SIGTERM: the same
+};
 
 }  // namespace gannet
 
