@@ -6,6 +6,11 @@
 
 #include <vector>
 
+namespace gannet::serial {
+class Writer;
+class Reader;
+}  // namespace gannet::serial
+
 namespace gannet::coupling {
 
 /// An interface vector: the same flat layout in every call, its size fixed for the run. In the
@@ -28,6 +33,12 @@ class Accelerator {
   /// Forgets everything, the reused columns of past steps included: after a failed step, which
   /// is retried with a smaller time step.
   virtual void reset() = 0;
+  /// Writes everything it carries from one step to the next (IQN-ILS: its columns) into a run's
+  /// checkpoint, bit for bit (common/serial.hpp).
+  virtual void write_state(serial::Writer& out) const = 0;
+  /// Reads what write_state() wrote, into an accelerator of the same definition, which then
+  /// proposes exactly what the one that wrote it would have. Throws serial::FormatError.
+  virtual void read_state(serial::Reader& in) = 0;
 };
 
 /// The relative interface residual ||h - x|| / max(||h||, floor) (Euclidean norms, in the

@@ -2,6 +2,7 @@
 
 #include "common/aitken.hpp"
 #include "common/error.hpp"
+#include "common/serial.hpp"
 
 namespace gannet::coupling {
 
@@ -45,6 +46,14 @@ void Aitken::end_step(const InterfaceVector& /*x*/, const InterfaceVector& /*h*/
 
 void Aitken::reset() {
   begin_step();
+}
+
+void Aitken::write_state(serial::Writer& out) const {
+  out("omega", omega_), out("last_residual", last_residual_), out("has_last", has_last_);
+}
+
+void Aitken::read_state(serial::Reader& in) {
+  in("omega", omega_), in("last_residual", last_residual_), in("has_last", has_last_);
 }
 
 }  // namespace gannet::coupling

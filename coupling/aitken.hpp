@@ -22,6 +22,8 @@ class Aitken final : public Accelerator {
   InterfaceVector next(const InterfaceVector& x, const InterfaceVector& h) override;
   void end_step(const InterfaceVector& x, const InterfaceVector& h) override;
   void reset() override;
+  void write_state(serial::Writer& out) const override;
+  void read_state(serial::Reader& in) override;
 
   /// The factor the last next() used.
   double omega() const { return omega_; }

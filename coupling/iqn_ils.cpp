@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/serial.hpp"
 
 namespace gannet::coupling {
 
@@ -137,6 +138,45 @@ void IqnIls::end_step(const InterfaceVector& x, const InterfaceVector& h) {
   // Keep the columns of the last `reuse` steps, filtered.
   while (!c.list.empty() && c.list.back().step < step_ - def_.reuse) c.list.pop_back();
   factor();
+}
+
+namespace {
+std::vector<double> to_std(const Vector& v) {
+  return {v.data(), v.data() + v.size()};
+}
+Vector from_std(const std::vector<double>& v) {
+  return ConstMap(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+}  // namespace
+
+void IqnIls::write_state(serial::Writer& out) const {
+  const Columns& c = *columns_;
+  out("columns", static_cast<std::uint64_t>(c.list.size()));
+  for (const Columns::Column& column : c.list)
+    out("v", to_std(column.v)), out("w", to_std(column.w)), out("step", column.step);
+  out("last_r", to_std(c.last_r)), out("last_h", to_std(c.last_h)), out("has_last", c.has_last);
+  out("step", step_), out("dropped", static_cast<std::uint64_t>(dropped_));
+}
+
+void IqnIls::read_state(serial::Reader& in) {
+  Columns& c = *columns_;
+  std::uint64_t count = 0;
+  in("columns", count);
+  if (count > in.left()) in.fail("IQN-ILS: more columns than the checkpoint holds");
+  c.list.clear();
+  for (std::uint64_t k = 0; k < count; ++k) {
+    std::vector<double> v, w;
+    long step = 0;
+    in("v", v), in("w", w), in("step", step);
+    if (v.size() != w.size()) in.fail("IQN-ILS: a column's V and W differ in length");
+    c.list.push_back({from_std(v), from_std(w), step});
+  }
+  std::vector<double> r, h;
+  std::uint64_t dropped = 0;
+  in("last_r", r), in("last_h", h), in("has_last", c.has_last);
+  in("step", step_), in("dropped", dropped);
+  c.last_r = from_std(r), c.last_h = from_std(h);
+  dropped_ = static_cast<std::size_t>(dropped);
 }
 
 void IqnIls::reset() {

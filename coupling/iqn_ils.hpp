@@ -33,6 +33,8 @@ class IqnIls final : public Accelerator {
   InterfaceVector next(const InterfaceVector& x, const InterfaceVector& h) override;
   void end_step(const InterfaceVector& x, const InterfaceVector& h) override;
   void reset() override;
+  void write_state(serial::Writer& out) const override;
+  void read_state(serial::Reader& in) override;
 
   /// The columns kept, filtered, after the last next() or end_step().
   std::size_t columns() const;

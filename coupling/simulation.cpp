@@ -8,8 +8,10 @@
 #include <stdexcept>
 
 #include "common/error.hpp"
+#include "common/serial.hpp"
 #include "coupling/aitken.hpp"
 #include "coupling/iqn_ils.hpp"
+#include "fluid/fluid_checkpoint.hpp"
 
 namespace gannet::coupling {
 
@@ -270,5 +272,41 @@ bool Simulation::is_ongoing() const {
 }
 
 void Simulation::finalize() {}
+
+void Simulation::write_checkpoint(serial::Writer& out) const {
+  out("time", time_), out("dt_try", dt_try_), out("hold", hold_), out("steps", steps_);
+  fluid::write_checkpoint(out, fluid_);
+  out("targets", static_cast<std::uint64_t>(targets_.size()));
+  for (const auto& t : targets_) {
+    out("target", t->name());
+    t->write_state(out);
+  }
+  out("accelerator", accelerator_ != nullptr);
+  if (accelerator_) accelerator_->write_state(out);
+}
+
+void Simulation::read_checkpoint(serial::Reader& in) {
+  in("time", time_), in("dt_try", dt_try_), in("hold", hold_), in("steps", steps_);
+  fluid::read_checkpoint(in, fluid_);
+  if (fluid_.walls().size() != offsets_.back())
+    in.fail(fmt::format("the fluid has {} wall nodes, the targets {}", fluid_.walls().size(),
+                        offsets_.back()));
+  std::uint64_t count = 0;
+  in("targets", count);
+  if (count != targets_.size())
+    in.fail(fmt::format("{} targets, not the case's {}", count, targets_.size()));
+  for (const auto& t : targets_) {
+    std::string name;
+    in("target", name);
+    if (name != t->name())
+      in.fail(fmt::format("target '{}' where the case has '{}'", name, t->name()));
+    t->read_state(in);
+  }
+  bool has_accelerator = false;
+  in("accelerator", has_accelerator);
+  if (has_accelerator != (accelerator_ != nullptr))
+    in.fail("the coupling scheme differs from the case's");
+  if (accelerator_) accelerator_->read_state(in);
+}
 
 }  // namespace gannet::coupling

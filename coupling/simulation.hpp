@@ -82,6 +82,15 @@ class Simulation {
   /// Ends the run. @pre initialize() was called.
   void finalize();
 
+  /// Writes the run's state between two steps into a checkpoint: the time, the step count, the
+  /// time-step controller, the fluid, every target and the accelerator's history, bit for bit.
+  /// @pre initialize() was called.
+  void write_checkpoint(serial::Writer& out) const;
+  /// Reads what write_checkpoint() wrote into a simulation built from the same case and
+  /// initialized: it then goes on exactly as the one that wrote it would have. Throws
+  /// serial::FormatError when the checkpoint does not fit this simulation.
+  void read_checkpoint(serial::Reader& in);
+
   double time() const { return time_; }
   long steps() const { return steps_; }
   const CouplingDef& def() const { return def_; }
@@ -108,7 +117,6 @@ class Simulation {
   StepReport step_explicit(double dt);
   StepReport step_implicit(double dt);
   void restore_checkpoints();
-
   CouplingDef def_;
   fluid::FluidSolver fluid_;
   std::vector<std::unique_ptr<structure::Target>> targets_;

@@ -5,6 +5,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "common/serial.hpp"
+
 namespace gannet::postproc {
 
 std::vector<int> FragmentTracker::update(const std::vector<std::uint64_t>& particle_ids,
@@ -41,6 +43,16 @@ std::vector<int> FragmentTracker::update(const std::vector<std::uint64_t>& parti
   for (std::size_t i = 0; i < fragment.size(); ++i)
     if (fragment[i] >= 0) last_[particle_ids[i]] = stable[fragment[i]];
   return stable;
+}
+
+void FragmentTracker::write_state(serial::Writer& out) const {
+  out("last", last_), out("next", next_);
+}
+
+void FragmentTracker::read_state(serial::Reader& in) {
+  in("last", last_), in("next", next_);
+  for (const auto& [id, fragment] : last_)
+    if (fragment < 0 || fragment >= next_) in.fail("a fragment id out of range");
 }
 
 }  // namespace gannet::postproc

@@ -6,6 +6,11 @@
 #include <unordered_map>
 #include <vector>
 
+namespace gannet::serial {
+class Writer;
+class Reader;
+}  // namespace gannet::serial
+
 namespace gannet::postproc {
 
 class FragmentTracker {
@@ -14,6 +19,9 @@ class FragmentTracker {
   /// stable id of each of the `count` fragments. Call once per output time, in time order.
   std::vector<int> update(const std::vector<std::uint64_t>& particle_ids,
                           const std::vector<int>& fragment, int count);
+  /// What it remembers of the last call, into and out of a run's checkpoint.
+  void write_state(serial::Writer& out) const;
+  void read_state(serial::Reader& in);
 
  private:
   std::unordered_map<std::uint64_t, int> last_;  ///< particle id -> stable fragment id, last call

@@ -28,18 +28,34 @@ History::History(std::vector<std::string> columns) : columns_(std::move(columns)
   }
 }
 
-void History::add_row(const std::vector<double>& row) {
-  if (row.size() != columns_.size()) {
+namespace {
+void check_row(const std::vector<std::string>& columns, const std::vector<double>& row,
+               std::size_t index) {
+  if (row.size() != columns.size()) {
     throw std::invalid_argument(
-        fmt::format("history: a row of {} values for {} columns", row.size(), columns_.size()));
+        fmt::format("history: a row of {} values for {} columns", row.size(), columns.size()));
   }
   for (std::size_t j = 0; j < row.size(); ++j) {
     if (!std::isfinite(row[j])) {
       throw std::domain_error(fmt::format("history: column '{}' of row {} is {}, not finite",
-                                          columns_[j], rows(), row[j]));
+                                          columns[j], index, row[j]));
     }
   }
+}
+}  // namespace
+
+void History::add_row(const std::vector<double>& row) {
+  check_row(columns_, row, rows());
   values_.insert(values_.end(), row.begin(), row.end());
+}
+
+std::string History::header_line() const {
+  return fmt::format("{}\n", fmt::join(columns_, ","));
+}
+
+std::string History::format_row(const std::vector<double>& row) const {
+  check_row(columns_, row, rows());
+  return fmt::format("{}\n", fmt::join(row, ","));
 }
 
 std::span<const double> History::row(std::size_t i) const {

@@ -25,6 +25,12 @@ class History {
   /// Writes the header and every row to `path` atomically; throws std::runtime_error naming it.
   void write(const std::filesystem::path& path) const;
 
+  /// The header as a CSV line, with its line break.
+  std::string header_line() const;
+  /// `row` as a CSV line (each value the shortest text that reads back to it), checked as
+  /// add_row() checks it, without adding it: for a file that grows row by row.
+  std::string format_row(const std::vector<double>& row) const;
+
   /// The header given at construction.
   const std::vector<std::string>& columns() const { return columns_; }
   /// The number of rows added so far.

@@ -7,6 +7,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "common/serial.hpp"
 #include "postproc/output_file.hpp"
 #include "postproc/vtk_output.hpp"
 
@@ -64,6 +65,19 @@ void PvdSeries::write(const std::filesystem::path& path) const {
   }
   fmt::format_to(to, "  </Collection>\n</VTKFile>\n");
   detail::write_text(path, fmt::to_string(out));
+}
+
+void PvdSeries::write_state(serial::Writer& out) const {
+  out("entries", static_cast<std::uint64_t>(entries_.size()));
+  for (const Entry& e : entries_) out("time", e.time_s), out("file", e.file);
+}
+
+void PvdSeries::read_state(serial::Reader& in) {
+  std::uint64_t count = 0;
+  in("entries", count);
+  if (count > in.left()) in.fail("a .pvd series longer than the checkpoint");
+  entries_.assign(static_cast<std::size_t>(count), {});
+  for (Entry& e : entries_) in("time", e.time_s), in("file", e.file);
 }
 
 }  // namespace gannet::postproc

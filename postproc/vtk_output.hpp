@@ -9,6 +9,11 @@
 #include <string>
 #include <vector>
 
+namespace gannet::serial {
+class Writer;
+class Reader;
+}  // namespace gannet::serial
+
 namespace gannet::postproc {
 
 /// One fluid state, as views on the caller's arrays; one entry per node, node count = x.size().
@@ -51,6 +56,9 @@ class PvdSeries {
   void write(const std::filesystem::path& path) const;
   /// The number of entries added.
   std::size_t size() const { return entries_.size(); }
+  /// Its entries, into and out of a run's checkpoint (common/serial.hpp).
+  void write_state(serial::Writer& out) const;
+  void read_state(serial::Reader& in);
 
  private:
   struct Entry {

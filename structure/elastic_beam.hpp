@@ -108,6 +108,11 @@ class ElasticBeam final : public Target {
   /// Restores the saved y, y' and t; the next advance() re-initialises IDA there.
   /// @pre save_state() was called (else std::logic_error).
   void restore_state() override;
+  /// y, y', t, the wall loads and IDA's counters. IDA's own history (order, step size,
+  /// differences) never crosses a step: every step starts it again (save_state()), so the next
+  /// advance() from a read state is the one from the written state.
+  void write_state(serial::Writer& out) const override;
+  void read_state(serial::Reader& in) override;
   /// "fx", "fy" (the fluid's total force, N/m), "<monitor>.ux", "<monitor>.uy" for each monitor
   /// (m), "kinetic_energy", "strain_energy" (J/m), then IDA's statistics since the start:
   /// "ida_steps", "ida_error_test_failures", "ida_newton_failures" (counts).

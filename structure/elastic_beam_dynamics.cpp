@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "common/serial.hpp"
 #include "structure/elastic_beam.hpp"
 
 namespace gannet::structure {
@@ -178,6 +179,40 @@ void ElasticBeam::restore_state() {
   yp_ = saved_->yp;
   t_ = saved_->t;
   restart_ = true;
+}
+
+void ElasticBeam::write_state(serial::Writer& out) const {
+  const IdaStats ida = ida_stats();
+  out("y", y_), out("yp", yp_), out("t", t_);
+  out("load_x", load_x_), out("load_y", load_y_), out("loaded", loaded_);
+  out("ida_steps", ida.steps), out("ida_residual_evaluations", ida.residual_evaluations);
+  out("ida_jacobian_evaluations", ida.jacobian_evaluations);
+  out("ida_jacobian_residual_evaluations", ida.jacobian_residual_evaluations);
+  out("ida_error_test_failures", ida.error_test_failures);
+  out("ida_nonlinear_iterations", ida.nonlinear_iterations);
+  out("ida_nonlinear_convergence_failures", ida.nonlinear_convergence_failures);
+  out("ida_reinitialisations", ida.reinitialisations);
+}
+
+void ElasticBeam::read_state(serial::Reader& in) {
+  IdaStats ida;
+  in("y", y_), in("yp", yp_), in("t", t_);
+  in("load_x", load_x_), in("load_y", load_y_), in("loaded", loaded_);
+  in("ida_steps", ida.steps), in("ida_residual_evaluations", ida.residual_evaluations);
+  in("ida_jacobian_evaluations", ida.jacobian_evaluations);
+  in("ida_jacobian_residual_evaluations", ida.jacobian_residual_evaluations);
+  in("ida_error_test_failures", ida.error_test_failures);
+  in("ida_nonlinear_iterations", ida.nonlinear_iterations);
+  in("ida_nonlinear_convergence_failures", ida.nonlinear_convergence_failures);
+  in("ida_reinitialisations", ida.reinitialisations);
+  if (y_.size() != 2 * unknowns() || yp_.size() != y_.size())
+    in.fail(fmt::format("beam '{}': {} unknowns, not the {} of its definition", def_.name,
+                        y_.size(), 2 * unknowns()));
+  if (load_x_.size() != wall_points_.size() || load_y_.size() != load_x_.size())
+    in.fail(fmt::format("beam '{}': the loads do not match its wall nodes", def_.name));
+  ida_->set_stats(ida);
+  saved_.reset();
+  restart_ = true;  // IDA starts again at t_, as every step does
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -19,6 +19,9 @@ class FixedTarget : public Target {
   void advance(double /*dt*/) final {}  // fixed: nothing moves
   void save_state() final {}            // fixed: no state changes
   void restore_state() final {}
+  /// The last total force: what report() gives.
+  void write_state(serial::Writer& out) const final;
+  void read_state(serial::Reader& in) final;
   /// {"fx", "fy"}: the total fluid force, N/m.
   std::vector<Reported> report() const final { return {{"fx", force_.x}, {"fy", force_.y}}; }
   /// The total force of the last loads, N/m.

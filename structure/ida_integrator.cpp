@@ -274,4 +274,26 @@ IdaStats IdaIntegrator::stats() const {
   return impl_->current();
 }
 
+void IdaIntegrator::set_stats(const IdaStats& total) {
+  Impl& m = *impl_;
+  const IdaStats now = m.current();  // earlier + IDA's own counts since the last IDAReInit
+  IdaStats& e = m.earlier;
+  e.steps = total.steps - (now.steps - e.steps);
+  e.residual_evaluations =
+      total.residual_evaluations - (now.residual_evaluations - e.residual_evaluations);
+  e.jacobian_evaluations =
+      total.jacobian_evaluations - (now.jacobian_evaluations - e.jacobian_evaluations);
+  e.jacobian_residual_evaluations =
+      total.jacobian_residual_evaluations -
+      (now.jacobian_residual_evaluations - e.jacobian_residual_evaluations);
+  e.error_test_failures =
+      total.error_test_failures - (now.error_test_failures - e.error_test_failures);
+  e.nonlinear_iterations =
+      total.nonlinear_iterations - (now.nonlinear_iterations - e.nonlinear_iterations);
+  e.nonlinear_convergence_failures =
+      total.nonlinear_convergence_failures -
+      (now.nonlinear_convergence_failures - e.nonlinear_convergence_failures);
+  e.reinitialisations = total.reinitialisations;  // not among IDA's own counters
+}
+
 }  // namespace gannet::structure

@@ -70,6 +70,9 @@ class IdaIntegrator {
   std::size_t size() const;
   /// IDA's counters, summed since construction.
   IdaStats stats() const;
+  /// Makes stats() give `total` from now on, the later counts added to it: for a run resumed
+  /// from a checkpoint, whose integrator is new.
+  void set_stats(const IdaStats& total);
 
  private:
   struct Impl;

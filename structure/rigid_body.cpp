@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common/error.hpp"
+#include "common/serial.hpp"
 #include "structure/box2d_units.hpp"
 
 namespace gannet::structure {
@@ -574,6 +575,30 @@ void RigidBody::restore_state() {
   body->SetAngularVelocity(saved_->angular_velocity);
   fx_ = saved_->fx, fy_ = saved_->fy;
   force_ = saved_->force, torque_ = saved_->torque;
+}
+
+void RigidBody::write_state(serial::Writer& out) const {
+  const b2Body* body = box2d_->body;
+  const b2Vec2 position = body->GetPosition(), velocity = body->GetLinearVelocity();
+  out("x", position.x), out("y", position.y), out("angle", body->GetAngle());
+  out("vx", velocity.x), out("vy", velocity.y), out("angular_velocity", body->GetAngularVelocity());
+  out("fx", fx_), out("fy", fy_);
+  out("force_x", force_.x), out("force_y", force_.y), out("torque", torque_);
+}
+
+void RigidBody::read_state(serial::Reader& in) {
+  b2Vec2 position, velocity;
+  float angle = 0.0f, angular_velocity = 0.0f;
+  in("x", position.x), in("y", position.y), in("angle", angle);
+  in("vx", velocity.x), in("vy", velocity.y), in("angular_velocity", angular_velocity);
+  in("fx", fx_), in("fy", fy_);
+  in("force_x", force_.x), in("force_y", force_.y), in("torque", torque_);
+  if (fx_.size() != fy_.size() || (!fx_.empty() && fx_.size() != nodes_local_.size()))
+    in.fail("rigid body '" + def_.name + "': the loads do not match its wall nodes");
+  b2Body* body = box2d_->body;
+  body->SetTransform(position, angle);
+  body->SetLinearVelocity(velocity);
+  body->SetAngularVelocity(angular_velocity);
 }
 
 double RigidBody::kinetic_energy() const {

@@ -85,6 +85,11 @@ class RigidBody final : public Target {
   void save_state() override;
   /// Restores them: the same advance() then gives the same state. @pre save_state() was called.
   void restore_state() override;
+  /// The body's position, angle and velocities (Box2D's floats, bit for bit) and the loads. The
+  /// Box2D world is rebuilt by the constructor in the same order, and with warm starting off
+  /// and no contacts it keeps no other state between substeps.
+  void write_state(serial::Writer& out) const override;
+  void read_state(serial::Reader& in) override;
   /// "fx", "fy" (N/m), "angle" (rad, from rest), "<monitor>.ux", "<monitor>.uy" (m, from rest),
   /// "kinetic_energy" (J/m).
   std::vector<Reported> report() const override;

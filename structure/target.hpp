@@ -10,6 +10,11 @@
 
 #include "common/vec2.hpp"
 
+namespace gannet::serial {
+class Writer;
+class Reader;
+}  // namespace gannet::serial
+
 namespace gannet::structure {
 
 /// A target's wall as the fluid sees it: nodes in order along its surface.
@@ -70,6 +75,12 @@ class Target {
   virtual void save_state() = 0;
   /// Restores the last saved state.
   virtual void restore_state() = 0;
+  /// Writes its state between two steps (what the next advance() starts from, and what
+  /// report() reads) into a run's checkpoint, bit for bit (common/serial.hpp).
+  virtual void write_state(serial::Writer& out) const = 0;
+  /// Reads what write_state() wrote, into a target built from the same definition, which then
+  /// goes on exactly as the one that wrote it. Throws serial::FormatError.
+  virtual void read_state(serial::Reader& in) = 0;
   /// What it reports (force, displacement, energy), always the same keys in the same order.
   virtual std::vector<Reported> report() const = 0;
 };

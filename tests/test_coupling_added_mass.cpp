@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/serial.hpp"
 #include "coupling/simulation.hpp"
 #include "structure/fixed_target.hpp"
 
@@ -99,6 +100,10 @@ class Piston final : public structure::Target {
   }
   void save_state() override { saved_u_ = u_, saved_v_ = v_; }
   void restore_state() override { u_ = saved_u_, v_ = saved_v_; }
+  void write_state(serial::Writer& out) const override {
+    out("u", u_), out("v", v_), out("force", force_);
+  }
+  void read_state(serial::Reader& in) override { in("u", u_), in("v", v_), in("force", force_); }
   std::vector<structure::Reported> report() const override {
     return {{"u", u_}, {"v", v_}, {"fy", force_}};
   }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/serial.hpp"
 #include "coupling/simulation.hpp"
 #include "structure/rigid_plate.hpp"
 
@@ -128,6 +129,8 @@ class FlakyWall final : public structure::Target {
   }
   void save_state() override { ++saves_; }
   void restore_state() override { ++restores_; }
+  void write_state(serial::Writer& out) const override { out("calls", calls_); }
+  void read_state(serial::Reader& in) override { in("calls", calls_); }
   std::vector<structure::Reported> report() const override { return {}; }
 
   int saves_ = 0, restores_ = 0;
