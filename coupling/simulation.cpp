@@ -21,6 +21,12 @@ namespace {
 /// that moved less than a millionth of a spacing counts as still.
 constexpr double kResidualFloor = 1e-6;
 
+/// A step after which the fluid's area is under this fraction both of its area before the step
+/// and of its reference volume has destroyed fluid: a move far too long for the speed, whose
+/// particles all crossed a wall and were put back on it (the cases of cases/ keep both ratios
+/// within 1% at every step).
+constexpr double kMinAreaRatio = 0.5;
+
 constexpr struct {
   Scheme scheme;
   std::string_view name;
@@ -221,6 +227,20 @@ StepReport Simulation::step_implicit(double dt) {
   return report;
 }
 
+void Simulation::check_step(const StepReport& r, double area_before) const {
+  const double area = fluid_.area(), reference = fluid_.reference_volume();
+  if (!std::isfinite(area))
+    throw NumericalError(fmt::format("the fluid's area after the step is {}", area));
+  if (area < kMinAreaRatio * area_before && area < kMinAreaRatio * reference)
+    throw NumericalError(fmt::format(
+        "the fluid's area fell from {:.6g} to {:.6g} m^2 in the step (its reference volume is "
+        "{:.6g} m^2), {} particles put back across a wall: the step destroyed fluid",
+        area_before, area, reference, r.penetrations));
+  const double energy = fluid_.kinetic_energy();
+  if (!std::isfinite(energy))
+    throw NumericalError(fmt::format("the fluid's kinetic energy after the step is {}", energy));
+}
+
 StepReport Simulation::advance() {
   // The step ends the run when what is left fits in it; when what is left is between one and
   // one and a half steps, the last two steps share it, so that no step is a sliver of the end
@@ -233,11 +253,18 @@ StepReport Simulation::advance() {
     dt = 0.5 * remaining;
   }
   std::vector<std::string> failures;
+  const double area_before = fluid_.area();
   for (int attempt = 0; attempt <= def_.max_retries; ++attempt, dt *= 0.5) {
+    // A step too short to move the time on would be retried for ever at the same time.
+    if (!(time_ + dt > time_)) {
+      failures.push_back(fmt::format("dt = {:.4g} s no longer moves t = {:.17g} s", dt, time_));
+      break;
+    }
     checkpoint_ = fluid_.save_state();
     for (auto& t : targets_) t->save_state();
     try {
       StepReport report = is_implicit(def_.scheme) ? step_implicit(dt) : step_explicit(dt);
+      check_step(report, area_before);
       time_ += dt;
       report.step = ++steps_;
       report.time = time_;

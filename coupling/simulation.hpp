@@ -117,6 +117,10 @@ class Simulation {
   StepReport step_explicit(double dt);
   StepReport step_implicit(double dt);
   void restore_checkpoints();
+  /// Throws NumericalError when the step just taken left no good state: the fluid's area
+  /// collapsed (its particles all put back on a wall they crossed), a non-finite energy.
+  void check_step(const StepReport& report, double area_before) const;
+
   CouplingDef def_;
   fluid::FluidSolver fluid_;
   std::vector<std::unique_ptr<structure::Target>> targets_;
