@@ -33,3 +33,4 @@ target_link_libraries(gannet_cases PUBLIC gannet_coupling gannet_postproc tomlpl
 add_executable(gannet main.cpp)
 target_link_libraries(gannet PRIVATE gannet_cases gannet_validation CLI11::CLI11 gannet_warnings)
 target_compile_definitions(gannet PRIVATE GANNET_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(gannet_cases PRIVATE GANNET_VERSION="${PROJECT_VERSION}")

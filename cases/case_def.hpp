@@ -65,10 +65,17 @@ struct TimeDef {
   int hold_steps = 4;         ///< accepted steps at a reduced dt before it doubles back
 };
 
+/// "auto" checkpoints: one every this many nominal time steps. A checkpoint costs about as much
+/// as a step or less (docs/design.md, "Checkpoints"), so under 1% of a run.
+inline constexpr double kCheckpointSteps = 200.0;
+
 struct OutputDef {
   double vtk_interval = 0.0;  ///< s between fluid.pvd/targets.pvd frames; 0 = first and last only
-  bool progress = true;       ///< print a progress line to stderr
-  bool render = false;        ///< render the frames (render/frame_*.png, animation) after the run
+  /// Simulated time between checkpoints, s; 0: none but on SIGTERM or SIGINT and at the end;
+  /// nullopt = "auto": kCheckpointSteps nominal time steps.
+  std::optional<double> checkpoint_interval;
+  bool progress = true;  ///< print a progress line to stderr
+  bool render = false;   ///< render the frames (render/frame_*.png, animation) after the run
   std::string render_field = "pressure";  ///< "pressure", "velocity" or "fragment"
   int render_every = 1;                   ///< render every N-th VTK frame (>= 1)
 };

@@ -40,7 +40,10 @@ std::vector<TableSchema> schema() {
       {"time", false, {"dt", "end", "max_retries", "hold_steps"}},
       {"domain", false, {"box"}},
       {"coupling", false, {"scheme", "omega", "tolerance", "max_iterations", "reuse"}},
-      {"output", false, {"vtk_interval", "progress", "render", "render_field", "render_every"}},
+      {"output",
+       false,
+       {"vtk_interval", "checkpoint_interval", "progress", "render", "render_field",
+        "render_every"}},
       {"body",
        true,
        {"name", "shape", "center", "size", "tip", "radius", "length", "direction", "velocity"}},
@@ -165,6 +168,7 @@ class Reader {
 
   void read_output(const Scope& s, OutputDef& o) const {
     o.vtk_interval = s.number("vtk_interval", o.vtk_interval, kNonNegative, "s", "1.0e-3");
+    o.checkpoint_interval = s.number_or_auto("checkpoint_interval", kNonNegative, "s", "1.0e-3");
     o.progress = s.boolean("progress", o.progress);
     o.render = s.boolean("render", o.render);
     o.render_field = s.choice("render_field", o.render_field, {"pressure", "velocity", "fragment"});
@@ -498,6 +502,8 @@ CaseDef resolve_case(CaseDef def) {
     }
     def.time.end = end;
   }
+  if (!def.output.checkpoint_interval)
+    def.output.checkpoint_interval = kCheckpointSteps * *def.time.dt;
   return def;
 }
 
@@ -551,6 +557,8 @@ std::string to_toml(const CaseDef& def) {
   w.line("reuse", fmt::format("{}", def.coupling.reuse), "iqn_ils: past steps reused");
   w.table("[output]");
   w.line("vtk_interval", toml_number(def.output.vtk_interval), "s");
+  w.line("checkpoint_interval", number_or_auto(def.output.checkpoint_interval),
+         "s of simulated time; 0: only on SIGTERM or SIGINT and at the end");
   w.line("progress", toml_bool(def.output.progress));
   w.line("render", toml_bool(def.output.render));
   w.line("render_field", toml_quoted(def.output.render_field), "pressure, velocity or fragment");

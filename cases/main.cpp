@@ -24,41 +24,69 @@ using namespace gannet;
 constexpr const char* kVersion = GANNET_VERSION;  // project(VERSION) in CMakeLists.txt
 
 // ---------------------------------------------------------------------------------------------
-// gannet run [CASE.toml] [--set PATH=VALUE]... [--out DIR]
+// gannet run [CASE.toml] [--set PATH=VALUE]... [--out DIR] [--allow-large] | gannet run --resume
+// DIR
 
 struct RunOptions {
   std::string case_file;               // empty: the built-in default case
   std::vector<std::string> overrides;  // "PATH=VALUE", applied in order
   std::string out_dir = "out";
+  std::string resume_dir;     // --resume DIR: go on from its last checkpoint
+  bool allow_large = false;   // run what the size check refuses
+  cases::RunControl control;  // the tests' stops (hidden options)
 };
 
 CLI::App* setup_run(CLI::App& app, RunOptions& opt) {
   CLI::App* run = app.add_subcommand("run", "Run a case (the built-in default case without CASE)");
-  run->add_option("case", opt.case_file,
-                  fmt::format("The case file (TOML). Without one, the built-in {}: a water jet "
-                              "on a rigid plate (Cerquaglia et al. 2017, sec. 3.1)",
-                              cases::kDefaultCaseName))
-      ->type_name("CASE.toml");
-  run->add_option("--set", opt.overrides,
-                  "Override a value of the case, before it is checked. PATH is dotted; an array "
-                  "of tables is addressed by its name (body.jet.velocity). VALUE is TOML: a "
-                  "number, an array, true/false or a quoted string. Repeatable")
-      ->type_name("PATH=VALUE")
-      ->allow_extra_args(false);
-  run->add_option("--out", opt.out_dir, "The output folder, created if needed")
+  CLI::Option* case_file =
+      run->add_option("case", opt.case_file,
+                      fmt::format("The case file (TOML). Without one, the built-in {}: the "
+                                  "hemispherical bird at 100 m/s on the rigid leading edge "
+                                  "(Cerquaglia et al. 2017, sec. 5)",
+                                  cases::kDefaultCaseName))
+          ->type_name("CASE.toml");
+  CLI::Option* set =
+      run->add_option(
+             "--set", opt.overrides,
+             "Override a value of the case, before it is checked. PATH is dotted; an array "
+             "of tables is addressed by its name (body.jet.velocity). VALUE is TOML: a "
+             "number, an array, true/false or a quoted string. Repeatable")
+          ->type_name("PATH=VALUE")
+          ->allow_extra_args(false);
+  CLI::Option* out = run->add_option("--out", opt.out_dir,
+                                     "The output folder, created if needed. The run owns it: the "
+                                     "files an earlier run wrote there are removed")
+                         ->type_name("DIR")
+                         ->capture_default_str();
+  run->add_option("--resume", opt.resume_dir,
+                  "Go on with the run in DIR from its last checkpoint, appending to its outputs, "
+                  "with the case it ran (DIR/case.resolved.toml)")
       ->type_name("DIR")
-      ->capture_default_str();
+      ->excludes(out)
+      ->excludes(case_file)
+      ->excludes(set);
+  run->add_flag("--allow-large", opt.allow_large,
+                "Run a case that the size check refuses: more memory than the machine has, more "
+                "than 10^7 time steps or 10^6 frames");
+  // For the tests of checkpoints: stop after step N as SIGTERM does, or end by SIGKILL.
+  run->add_option("--stop-after", opt.control.stop_after_step)->group("");
+  run->add_option("--kill-after", opt.control.kill_after_step)->group("");
   run->footer(
       "Exit codes:\n"
-      "  0  success\n"
-      "  2  bad input: the message names the file, line and key; nothing is run\n"
-      "  3  numerical failure that a smaller time step did not cure; the last good state is "
+      "  0    success (also: --resume of a run that is complete)\n"
+      "  1    an internal error: a bug\n"
+      "  2    bad input: the message names the file, line and key; nothing is run\n"
+      "  3    numerical failure that a smaller time step did not cure; the last good state is "
       "written\n"
+      "  4    the environment failed: a full disk, a missing program, no memory\n"
+      "  130  stopped by SIGINT, 143 by SIGTERM: a checkpoint of the last step is written; go on "
+      "with --resume\n"
       "\n"
       "Examples:\n"
       "  gannet run\n"
-      "  gannet run cases/jet_plate.toml --set body.jet.velocity=[0,-100] --set time.end=0.002\n"
-      "  gannet run case.toml --set 'fluid.wall_condition=\"free_slip\"' --out results/");
+      "  gannet run cases/jet_plate.toml --set 'body.jet.velocity=[0,-100]' --set time.end=0.002\n"
+      "  gannet run case.toml --set 'fluid.wall_condition=\"free_slip\"' --out results/\n"
+      "  gannet run --resume results/");
   return run;
 }
 
@@ -83,14 +111,14 @@ void check_out_dir(const std::filesystem::path& dir) {
 }
 
 int run_command(const RunOptions& opt) {
+  if (!opt.resume_dir.empty()) return cases::resume_run(opt.resume_dir, opt.control);
   const cases::CaseDef def = cases::resolve_case(
       opt.case_file.empty()
           ? cases::read_case_string(cases::kDefaultCaseText,
                                     fmt::format("<default case {}>", cases::kDefaultCaseName),
                                     opt.overrides)
           : cases::read_case_file(opt.case_file, opt.overrides));
-  check_out_dir(opt.out_dir);
-  return cases::run_case(def, opt.out_dir);
+  return cases::run_case(def, opt.out_dir, opt.control);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -234,6 +262,16 @@ int main(int argc, char** argv) {
   } catch (const NumericalError& e) {
     std::cerr << "gannet: numerical failure: " << e.what() << "\n";
     return kExitNumerical;
+  } catch (const EnvironmentError& e) {
+    std::cerr << "gannet: environment: " << e.what() << "\n";
+    return kExitEnvironment;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "gannet: environment: " << e.what() << "\n";
+    return kExitEnvironment;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "gannet: environment: out of memory. Free memory on this machine, or make the "
+                 "case smaller (a larger fluid.spacing, fewer beam elements)\n";
+    return kExitEnvironment;
   } catch (const std::exception& e) {
     std::cerr << "gannet: internal error: " << e.what() << "\n";
     return kExitFailure;
