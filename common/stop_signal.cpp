@@ -1,6 +1,7 @@
 #include "common/stop_signal.hpp"
 
 #include <csignal>
+#include <initializer_list>
 
 namespace gannet {
 
@@ -25,8 +26,13 @@ void install_stop_handlers() {
   action.sa_handler = on_stop_signal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESTART;  // a system call in progress goes on: the step ends normally
-  sigaction(SIGTERM, &action, nullptr);
-  sigaction(SIGINT, &action, nullptr);
+  for (const int signal : {SIGTERM, SIGINT}) {
+    // A signal ignored from the start stays ignored (a background job of a shell script starts
+    // with SIGINT ignored, nohup with SIGHUP), as shells and Python do.
+    struct sigaction old {};
+    if (sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    sigaction(signal, &action, nullptr);
+  }
 }
 
 int stop_requested() {

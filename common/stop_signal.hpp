@@ -6,7 +6,8 @@
 
 namespace gannet {
 
-/// Installs the handlers of SIGTERM and SIGINT. Idempotent.
+/// Installs the handlers of SIGTERM and SIGINT, except for one that was ignored when the program
+/// started (as a shell script's background job starts with SIGINT). Idempotent.
 void install_stop_handlers();
 /// The signal that asked to stop (SIGTERM or SIGINT), or 0.
 int stop_requested();
