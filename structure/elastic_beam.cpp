@@ -75,9 +75,10 @@ std::optional<DefProblem> check(const ElasticBeamDef& d) {
   if (!(d.poisson_ratio > -1.0 && d.poisson_ratio < 0.5))
     return bad("poisson_ratio", fmt::format("must be in (-1, 0.5), not {}", d.poisson_ratio),
                "Set e.g. poisson_ratio = 0.3");
-  if (d.elements < 1)
-    return bad("elements", fmt::format("must be >= 1, not {}", d.elements),
-               "Set e.g. elements = 20");
+  if (d.elements < 1 || d.elements > kMaxElements)
+    return bad("elements", fmt::format("must be in [1, {}], not {}", kMaxElements, d.elements),
+               "Set e.g. elements = 20; IDA's dense Jacobian holds (6 (elements + 1))^2 numbers, "
+               "and 40 elements take about 1 s per coupling iteration");
   if (d.elements < 2 && d.start_condition == BeamEnd::clamped &&
       d.end_condition == BeamEnd::clamped)
     return bad("elements",
@@ -98,6 +99,11 @@ std::optional<DefProblem> check(const ElasticBeamDef& d) {
     return bad("node_spacing",
                fmt::format("{} m must not exceed the beam's length {} m", d.node_spacing, len),
                "Reduce node_spacing (it defaults to the fluid spacing h)");
+  if (2.0 * (len + d.thickness) / d.node_spacing > kMaxWallNodes)
+    return bad("node_spacing",
+               fmt::format("{} m gives more than {:g} wall nodes on the beam's outline of {} m",
+                           d.node_spacing, kMaxWallNodes, 2.0 * (len + d.thickness)),
+               "Increase node_spacing (it defaults to the fluid spacing h)");
   if (!finite(d.gravity))
     return bad("gravity",
                fmt::format("must be finite, not [{}, {}] m/s^2", d.gravity.x, d.gravity.y),
@@ -115,6 +121,11 @@ std::optional<DefProblem> check(const ElasticBeamDef& d) {
   if (d.max_order < 1 || d.max_order > 5)
     return bad("max_order", fmt::format("must be in [1, 5], not {}", d.max_order), "Use e.g. 2");
   return std::nullopt;
+}
+
+double ida_memory_estimate(const ElasticBeamDef& def) {
+  const double unknowns = 2.0 * 3.0 * (static_cast<double>(def.elements) + 1.0);
+  return 2.0 * 8.0 * unknowns * unknowns;
 }
 
 ElasticBeam::ElasticBeam(const ElasticBeamDef& def) : def_(def) {
@@ -136,7 +147,8 @@ ElasticBeam::ElasticBeam(const ElasticBeamDef& def) : def_(def) {
   setup_monitors();
   y_.assign(2 * unknowns(), 0.0);
   yp_.assign(2 * unknowns(), 0.0);
-  setup_integrator();
+  // IDA (its dense Jacobian holds (2 unknowns)^2 doubles) is set up by the first advance(), so
+  // that a beam built for its geometry alone (the case's checks) costs no more than its nodes.
 }
 
 ElasticBeam::~ElasticBeam() = default;
@@ -197,6 +209,14 @@ void ElasticBeam::setup_monitors() {
     monitor_arc_.push_back(s);
     monitor_points_.push_back(axis_point(s));
   }
+}
+
+IdaIntegrator& ElasticBeam::integrator() {
+  if (!ida_) {
+    setup_integrator();
+    ida_->set_stats(initial_stats_);
+  }
+  return *ida_;
 }
 
 void ElasticBeam::setup_integrator() {
@@ -354,7 +374,7 @@ double ElasticBeam::strain_energy() const {
 }
 
 IdaStats ElasticBeam::ida_stats() const {
-  return ida_->stats();
+  return ida_ ? ida_->stats() : initial_stats_;
 }
 
 // ---------------------------------------------------------------------------------------------

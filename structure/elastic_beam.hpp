@@ -68,8 +68,16 @@ struct ElasticBeamDef {
   int max_order = 2;
 };
 
+/// The most elements a beam may have: its nodal arrays stay small, and the run's size check
+/// (cases/) weighs IDA's dense Jacobian against the machine's memory.
+inline constexpr int kMaxElements = 100000;
+
 /// The first problem of a beam's definition, naming its field, or nullopt.
 std::optional<DefProblem> check(const ElasticBeamDef& def);
+
+/// The memory the beam's IDA needs, bytes: its dense Jacobian and its LU, of (2 unknowns)^2
+/// doubles each, with up to 6 unknowns per node. @pre check(def) finds nothing.
+double ida_memory_estimate(const ElasticBeamDef& def);
 
 /// An elastic beam target. State: nodal displacements u, w (m), rotations theta (rad) and their
 /// rates, per node from `start` to `end`; time t (s), from 0.
@@ -208,6 +216,8 @@ class ElasticBeam final : public Target {
   void setup_wall();
   void setup_monitors();
   void setup_integrator();
+  /// IDA, set up at the first call.
+  IdaIntegrator& integrator();
   AxisPoint axis_point(double s) const;
 
   // The full dof vectors (3 per node) from the free unknowns, and back.
@@ -258,8 +268,9 @@ class ElasticBeam final : public Target {
     double t = 0.0;
   };
   std::optional<Saved> saved_;
-  bool restart_ = true;  // the next advance() re-initialises IDA
-  std::unique_ptr<IdaIntegrator> ida_;
+  bool restart_ = true;                 // the next advance() re-initialises IDA
+  std::unique_ptr<IdaIntegrator> ida_;  // from the first advance()
+  IdaStats initial_stats_;              // the counters IDA starts from (a resumed run's)
 };
 
 }  // namespace gannet::structure

@@ -154,7 +154,7 @@ void ElasticBeam::advance(double dt) {
   try {
     if (restart_) {
       yp_ = consistent_rates(y_);
-      ida_->reinit(t_, y_, yp_);
+      integrator().reinit(t_, y_, yp_);
       restart_ = false;
     }
     ida_->advance_to(t_ + dt);
@@ -210,7 +210,10 @@ void ElasticBeam::read_state(serial::Reader& in) {
                         y_.size(), 2 * unknowns()));
   if (load_x_.size() != wall_points_.size() || load_y_.size() != load_x_.size())
     in.fail(fmt::format("beam '{}': the loads do not match its wall nodes", def_.name));
-  ida_->set_stats(ida);
+  if (ida_)
+    ida_->set_stats(ida);
+  else
+    initial_stats_ = ida;
   saved_.reset();
   restart_ = true;  // IDA starts again at t_, as every step does
 }

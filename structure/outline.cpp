@@ -24,6 +24,39 @@ bool segments_touch(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
          (s4 == 0 && on(c, d, b));
 }
 
+/// The pairs (i, j) of segments of `first` and `second` (the same outline when equal) whose
+/// bounding boxes overlap in x, each pair once, by a sweep over their x ranges: about linear for
+/// an outline whose segments are short against its size. `visit(i, j)` returns true to stop.
+template <class Visit>
+void sweep_pairs(const Outline& first, const Outline& second, Visit visit) {
+  struct Item {
+    double lo, hi;
+    std::size_t segment;
+    bool second;
+  };
+  std::vector<Item> items;
+  const bool same = &first == &second;
+  for (int k = 0; k < (same ? 1 : 2); ++k) {
+    const Outline& o = k == 0 ? first : second;
+    for (std::size_t i = 0; i < o.segments(); ++i)
+      items.push_back({std::min(o.a(i).x, o.b(i).x), std::max(o.a(i).x, o.b(i).x), i, k == 1});
+  }
+  std::sort(items.begin(), items.end(), [](const Item& u, const Item& v) {
+    return u.lo != v.lo ? u.lo < v.lo : (u.second != v.second ? !u.second : u.segment < v.segment);
+  });
+  std::vector<Item> active;
+  for (const Item& item : items) {
+    std::erase_if(active, [&](const Item& a) { return a.hi < item.lo; });
+    for (const Item& a : active) {
+      if (!same && a.second == item.second) continue;
+      const Item& f = same || !a.second ? a : item;  // the segment of `first`
+      const Item& g = &f == &a ? item : a;
+      if (visit(f.segment, g.segment)) return;
+    }
+    active.push_back(item);
+  }
+}
+
 }  // namespace
 
 Outline::Outline(std::vector<Vec2> points, bool closed)
@@ -61,13 +94,26 @@ double Outline::signed_area() const {
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> Outline::self_intersection() const {
+  // Of the touching pairs of non-neighbours, the first in (i, j) order.
   const std::size_t n = segments();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (closed_ && i == 0 && j == n - 1) continue;  // neighbours through the closing segment
-      if (segments_touch(a(i), b(i), a(j), b(j))) return std::pair{i, j};
-    }
-  return std::nullopt;
+  std::optional<std::pair<std::size_t, std::size_t>> first;
+  sweep_pairs(*this, *this, [&](std::size_t u, std::size_t v) {
+    const std::size_t i = std::min(u, v), j = std::max(u, v);
+    if (j < i + 2 || (closed_ && i == 0 && j == n - 1)) return false;  // neighbours
+    if (first && std::pair{i, j} >= *first) return false;
+    if (segments_touch(a(i), b(i), a(j), b(j))) first = std::pair{i, j};
+    return false;
+  });
+  return first;
+}
+
+bool Outline::meets(const Outline& other) const {
+  bool touch = false;
+  sweep_pairs(*this, other, [&](std::size_t i, std::size_t j) {
+    touch = segments_touch(a(i), b(i), other.a(j), other.b(j));
+    return touch;
+  });
+  return touch || other.contains(points_.front()) || contains(other.points().front());
 }
 
 bool Outline::contains(Vec2 p) const {

@@ -41,8 +41,12 @@ class Outline {
   Box bounds() const;
   /// The signed area of a closed outline, m^2: negative when clockwise.
   double signed_area() const;
-  /// Two segments that touch although they are not neighbours, or nullopt (a simple polyline).
+  /// Two segments that touch although they are not neighbours, the first such pair in (i, j)
+  /// order, or nullopt (a simple polyline).
   std::optional<std::pair<std::size_t, std::size_t>> self_intersection() const;
+  /// Whether this outline and `other` share a point: two segments touch, or one lies inside the
+  /// other (a closed one).
+  bool meets(const Outline& other) const;
 
   /// Whether p (m) lies inside a closed outline (ray crossing, half-open in y, so that a ray
   /// through a corner counts it once); always false for an open one.

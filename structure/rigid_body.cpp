@@ -32,7 +32,6 @@ constexpr double kSubstepsPerPeriod = 100.0;
 constexpr double kSubstepsPerDampingTime = 10.0;
 constexpr double kMaxMotionFraction = 0.25;
 constexpr int kMaxSubsteps = 100'000'000;
-constexpr double kMaxWallNodes = 1e6;
 
 Vec2 rotate(Vec2 r, double c, double s) {
   return {c * r.x - s * r.y, s * r.x + c * r.y};

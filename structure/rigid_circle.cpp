@@ -19,6 +19,11 @@ std::optional<DefProblem> check(const RigidCircleDef& def) {
         "node_spacing",
         fmt::format("must be in (0, radius = {} m], not {}", def.radius, def.node_spacing),
         "Set node_spacing to at most the radius (it defaults to the fluid spacing h)"};
+  if (2.0 * std::numbers::pi * def.radius / def.node_spacing > kMaxWallNodes)
+    return DefProblem{"node_spacing",
+                      fmt::format("{} m gives more than {:g} wall nodes on a circle of radius {} m",
+                                  def.node_spacing, kMaxWallNodes, def.radius),
+                      "Increase node_spacing (it defaults to the fluid spacing h)"};
   return std::nullopt;
 }
 

@@ -94,6 +94,18 @@ std::variant<RigidLeadingEdge::Geometry, DefProblem> RigidLeadingEdge::geometry_
       if (!std::isfinite(p.x) || !std::isfinite(p.y))
         return DefProblem{points == &def.straight_points ? "straight" : "nose",
                           "must have finite points", "Give every point as [x, y] in m"};
+  // The nodes' count before any is made: the control polygon is at least as long as the curve.
+  double length = 0.0;
+  std::vector<Vec2> loop = def.nose_control_points;
+  loop.insert(loop.end(), def.straight_points.begin(), def.straight_points.end());
+  for (std::size_t i = 0; i < loop.size(); ++i)
+    length += norm(loop[(i + 1) % loop.size()] - loop[i]);
+  if (!std::isfinite(length) || length / spacing > kMaxWallNodes)
+    return DefProblem{
+        "node_spacing",
+        fmt::format("{} m gives more than {:g} wall nodes on an outline of about {} m", spacing,
+                    kMaxWallNodes, length),
+        "Increase node_spacing (it defaults to the fluid spacing h)"};
   Geometry g{BSpline(def.nose_control_points, def.degree), {}, 0.5};
   const BSpline& nose = g.nose;
   g.u_apex = find_apex(nose);
@@ -130,6 +142,17 @@ std::variant<RigidLeadingEdge::Geometry, DefProblem> RigidLeadingEdge::geometry_
   const double area = Outline(nodes, true).signed_area();
   if (!(area != 0.0)) return DefProblem{"", "has an outline that encloses no area", outline_fix};
   if (area > 0.0) std::reverse(nodes.begin() + 1, nodes.end());
+  if (const auto cross = Outline(nodes, true).self_intersection())
+    return DefProblem{
+        def.straight_points.empty() ? "nose" : "straight",
+        fmt::format("makes an outline that crosses itself (near ({:.4g}, {:.4g}) m and ({:.4g}, "
+                    "{:.4g}) m): the corners of straight must run from the nose's last control "
+                    "point back to its first without crossing the nose",
+                    nodes[cross->first].x, nodes[cross->first].y, nodes[cross->second].x,
+                    nodes[cross->second].y),
+        fmt::format("Give straight points below the nose, e.g. straight = [[0.0, -0.300]] for "
+                    "nose = {}",
+                    kNoseExample)};
   // Box2D's chain (b2ChainShape asserts it) needs its vertices more than b2_linearSlop apart.
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const b2Vec2 d = to_box2d(nodes[(i + 1) % nodes.size()]) - to_box2d(nodes[i]);

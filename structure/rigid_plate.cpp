@@ -28,6 +28,12 @@ std::optional<DefProblem> check(const RigidPlateDef& def) {
     return DefProblem{"node_spacing",
                       fmt::format("must be a finite number > 0 m, not {}", def.node_spacing),
                       "Set node_spacing in m, e.g. node_spacing = 1.0e-3"};
+  const double length = norm(def.end - def.start);
+  if (!std::isfinite(length) || length / def.node_spacing > kMaxWallNodes)
+    return DefProblem{"node_spacing",
+                      fmt::format("{} m gives more than {:g} wall nodes on a plate of {} m",
+                                  def.node_spacing, kMaxWallNodes, length),
+                      "Increase node_spacing (it defaults to the fluid spacing h)"};
   return std::nullopt;
 }
 

@@ -24,6 +24,9 @@ struct WallGeometry {
   bool closed = false;         ///< the last node joins the first
 };
 
+/// The most wall nodes a target may have: its check() refuses a node_spacing that gives more.
+inline constexpr double kMaxWallNodes = 1e6;
+
 /// What is wrong with a target's definition (its *Def struct), as its check() finds it.
 struct DefProblem {
   std::string
