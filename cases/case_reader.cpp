@@ -4,12 +4,15 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <string_view>
 
+#include "cases/case_checks.hpp"
 #include "cases/scenario.hpp"
 #include "cases/target_registry.hpp"
 #include "cases/toml_reader.hpp"
@@ -21,6 +24,10 @@ namespace {
 using structure::Outline;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// The fastest body, m/s: beyond any impact gannet models, and ρ u² stays far from overflow.
+constexpr double kMaxSpeed = 1e5;
+/// The most halvings of a failed step: 2^-30 dt is 1e-9 dt, and each costs a whole attempt.
+constexpr int kMaxRetries = 30;
 
 /// The tables of a case file and their keys; a [[target]] takes the keys of every registered
 /// type (each type then refuses the keys that are not its own).
@@ -89,8 +96,14 @@ class Reader {
 
   void read_case(const Scope& s, CaseDef& def, const std::string& default_name) const {
     def.name = s.text("name", default_name);
-    if (def.name.empty())
-      s.fail_at("name", "must not be empty", "Give the case a name, e.g. name = \"jet_plate\"");
+    const bool control = std::any_of(def.name.begin(), def.name.end(), [](char c) {
+      return (static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f;
+    });
+    if (def.name.empty() || def.name.size() > 200 || control)
+      s.fail_at("name",
+                "must be 1 to 200 characters without a line break or another control character "
+                "but tab (it titles the rendered frames and the run's messages)",
+                "Give the case a name, e.g. name = \"jet_plate\"");
     def.description = s.text("description", "");
   }
 
@@ -136,6 +149,12 @@ class Reader {
     t.dt = s.number_or_auto("dt", kPositive, "s", "1.0e-5");
     t.end = s.number_or_auto("end", kPositive, "s", "0.02");
     t.max_retries = s.integer("max_retries", t.max_retries, 0, "4");
+    if (t.max_retries > kMaxRetries)
+      s.fail_at("max_retries",
+                fmt::format("must be at most {} (dt / 2^{} is {:.1e} dt, and each retry is a whole "
+                            "attempt of the step), not {}",
+                            kMaxRetries, kMaxRetries, std::ldexp(1.0, -kMaxRetries), t.max_retries),
+                "Set e.g. max_retries = 4");
     t.hold_steps = s.integer("hold_steps", t.hold_steps, 0, "4");
   }
 
@@ -231,6 +250,11 @@ class Reader {
                     "Set direction to where the nose points, e.g. direction = [0.0, -1.0]");
       }
       b.velocity = s.vec2("velocity", b.velocity, "m/s", "[0.0, -10.0]");
+      if (!(norm(b.velocity) <= kMaxSpeed))
+        s.fail_at("velocity",
+                  fmt::format("has a speed of {:.4g} m/s, more than {:g} m/s (100 km/s)",
+                              norm(b.velocity), kMaxSpeed),
+                  "Give the velocity in m/s, e.g. velocity = [0.0, -100.0]");
       def.bodies.push_back(std::move(b));
     }
     if (def.bodies.empty())
@@ -423,17 +447,39 @@ structure::Outline target_outline(const TargetDef& t) {
 CaseDef read_case_file(const std::filesystem::path& path,
                        const std::vector<std::string>& overrides) {
   const std::string name = path.string();
+  const std::string fix = "Check the path; `gannet run` with no case file runs the default case";
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw InputError({name, 0}, "", fmt::format("cannot open the case file: {}", ec.message()),
+                     ec == std::errc::too_many_symbolic_link_levels
+                         ? "A symbolic link on the path points, through others, back at itself: "
+                           "fix the link"
+                         : fix);
+  if (!std::filesystem::exists(status)) {
+    const bool dangling = std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec));
     throw InputError({name, 0}, "",
-                     std::filesystem::exists(path, ec) ? "the case file is not a regular file"
-                                                       : "no such case file",
-                     "Check the path; `gannet run` with no case file runs the default case");
+                     dangling ? "the case file is a symbolic link to a file that does not exist"
+                              : "no such case file",
+                     fix);
+  }
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError({name, 0}, "",
+                     std::filesystem::is_directory(status) ? "is a folder, not a case file"
+                                                           : "the case file is not a regular file",
+                     fix);
   std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError({name, 0}, "",
+                     fmt::format("cannot read the case file: {}", std::strerror(errno)),
+                     "Check its permissions");
   std::ostringstream text;
   text << in.rdbuf();
-  if (!in || !text)
-    throw InputError({name, 0}, "", "cannot read the case file", "Check its permissions");
+  if (in.bad())
+    throw InputError({name, 0}, "", "cannot read the case file: a read error", "Check the disk");
+  if (text.str().find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError({name, 0}, "", "the case file is empty",
+                     "Write a case into it: cases/jet_plate.toml is a complete, commented example");
   return read_case_text(text.str(), name, path.stem().string(), overrides);
 }
 
@@ -444,6 +490,7 @@ CaseDef read_case_string(const std::string& text, const std::string& source,
 
 CaseDef resolve_case(CaseDef def) {
   const SourceLocation file{def.source, 0};
+  const AutoValues was{def.domain_auto, !def.time.end.has_value()};
   const std::vector<Outline> outlines = outlines_of(def);
   check_bodies(def, outlines);
   if (def.domain_auto) {
@@ -504,6 +551,7 @@ CaseDef resolve_case(CaseDef def) {
   }
   if (!def.output.checkpoint_interval)
     def.output.checkpoint_interval = kCheckpointSteps * *def.time.dt;
+  check_case_consistency(def, outlines, was);
   return def;
 }
 

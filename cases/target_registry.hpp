@@ -49,6 +49,12 @@ struct TargetType {
   /// Its wall at rest for the case's geometry checks (gaps, probes, the "auto" domain and end
   /// time); left empty, the wall() of the built target.
   std::function<structure::Outline(const Def& def)> outline;
+  /// The memory it needs besides its wall nodes, bytes, for the run's size check (a beam's IDA);
+  /// left empty, none.
+  std::function<double(const Def& def)> memory;
+  /// Its monitors ([[target.monitor]]), for the case's check that each lies on the target; left
+  /// empty, it has none.
+  std::function<std::vector<structure::MonitorDef>(const Def& def)> monitors;
 };
 
 /// A registered type, its Def behind std::any (TargetDef::def).
@@ -61,6 +67,8 @@ struct RegisteredTarget {
   std::function<std::optional<structure::DefProblem>(const std::any&)> check;
   std::function<std::unique_ptr<structure::Target>(const std::any&)> build;
   std::function<structure::Outline(const std::any&)> outline;
+  std::function<double(const std::any&)> memory;
+  std::function<std::vector<structure::MonitorDef>(const std::any&)> monitors;
 };
 
 /// Adds a type. Throws std::logic_error when its name is taken or a function is missing.
@@ -91,6 +99,14 @@ void register_target(TargetType<Def> type) {
   if (type.outline)
     r.outline = [outline = std::move(type.outline)](const std::any& d) {
       return outline(std::any_cast<const Def&>(d));
+    };
+  if (type.memory)
+    r.memory = [memory = std::move(type.memory)](const std::any& d) {
+      return memory(std::any_cast<const Def&>(d));
+    };
+  if (type.monitors)
+    r.monitors = [monitors = std::move(type.monitors)](const std::any& d) {
+      return monitors(std::any_cast<const Def&>(d));
     };
   add_target_type(std::move(r));
 }

@@ -43,6 +43,28 @@ std::string_view element_name(const toml::node& element) {
   return s ? std::string_view(s->get()) : std::string_view();
 }
 
+/// Whether `name` can name history columns, VTK arrays and files: 1 to 64 letters, digits, '_'
+/// or '-' (no dot, which --set and the columns use as a separator; no comma, quote, space,
+/// slash or line break).
+bool is_plain_name(std::string_view name) {
+  return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
+
+/// A name for a message: quoted, its control characters escaped.
+std::string shown_name(std::string_view name) {
+  std::string out = "'";
+  for (const char c : name)
+    out += static_cast<unsigned char>(c) < 0x20
+               ? fmt::format("\\x{:02x}", static_cast<unsigned>(static_cast<unsigned char>(c)))
+               : std::string(1, c);
+  return out + "'";
+}
+
+constexpr const char* kNameRule =
+    "must be 1 to 64 letters, digits, '_' or '-' (it names history columns and files), not {}";
+
 std::string in_unit(std::string_view unit) {
   return unit.empty() ? "" : fmt::format(" in {}", unit);
 }
@@ -327,9 +349,8 @@ std::vector<Scope> Scope::tables(std::string_view key, const std::vector<std::st
                               fmt::join(allowed, ", ")),
                   "Remove it or fix its spelling");
     s.name_ = s.text("name", std::nullopt);
-    if (s.name_.empty() || s.name_.find('.') != std::string::npos)
-      s.fail_at("name", fmt::format("must be a non-empty name without dots, not '{}'", s.name_),
-                std::string(name_use));
+    if (!is_plain_name(s.name_))
+      s.fail_at("name", fmt::format(kNameRule, shown_name(s.name_)), std::string(name_use));
     s.prefix_ = dotted(fmt::format("{}.{}", key, s.name_));
     const int line = location(source_, &element).line;
     if (const auto [it, added] = lines.emplace(s.name_, line); !added)
@@ -510,8 +531,8 @@ std::vector<Scope> CaseDocument::elements(const TableSchema& schema) const {
     const int line = location(source_, &element).line;
     s.header_ = fmt::format("the [[{}]] at line {}", schema.name, line);
     s.name_ = s.text("name", std::nullopt);
-    if (s.name_.empty() || s.name_.find('.') != std::string::npos)
-      s.fail_at("name", fmt::format("must be a non-empty name without dots, not '{}'", s.name_),
+    if (!is_plain_name(s.name_))
+      s.fail_at("name", fmt::format(kNameRule, shown_name(s.name_)),
                 fmt::format("Give a name such as \"a\"; it is addressed by --set {}.<name>.<key>",
                             schema.name));
     s.prefix_ = fmt::format("{}.{}", schema.name, s.name_);

@@ -238,7 +238,7 @@ TEST_F(CaseTargets, BadMonitorIsAnError) {
   expect_error(with_line(kFlap, kMonitorAtLine, "at = 0.05"), kMonitorAtLine,
                "target.flap.monitor.tip.at", "an array of 2 numbers");
   expect_error(with_line(kFlap, kMonitorNameLine, "name = \"a.b\""), kMonitorNameLine,
-               "target.flap.monitor[0].name", "without dots");
+               "target.flap.monitor[0].name", "letters, digits, '_' or '-'");
   expect_error(with_line(kFlap, kMonitorAtLine, "where = [0.0, 0.0]"), kMonitorAtLine, "where",
                "unknown key 'where'");
 }

@@ -76,6 +76,8 @@ void register_elastic_beam() {
       target_type<structure::ElasticBeam, ElasticBeamDef>("elastic_beam", std::move(keys), true);
   t.read = read_elastic_beam;
   t.write = write_elastic_beam;
+  t.memory = [](const ElasticBeamDef& d) { return structure::ida_memory_estimate(d); };
+  t.monitors = [](const ElasticBeamDef& d) { return d.monitors; };
   register_target(std::move(t));
 }
 

@@ -155,6 +155,7 @@ void register_rigid_body() {
   auto t = target_type<structure::RigidBody, RigidBodyDef>("rigid_body", std::move(keys), true);
   t.read = read_rigid_body;
   t.write = write_rigid_body;
+  t.monitors = [](const RigidBodyDef& d) { return d.monitors; };
   register_target(std::move(t));
 }
 
