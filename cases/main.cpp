@@ -12,6 +12,7 @@
 
 #include "cases/case_reader.hpp"
 #include "cases/default_case.hpp"
+#include "cases/run_size.hpp"
 #include "cases/runner.hpp"
 #include "common/error.hpp"
 #include "postproc/render.hpp"
@@ -22,6 +23,22 @@ namespace {
 using namespace gannet;
 
 constexpr const char* kVersion = GANNET_VERSION;  // project(VERSION) in CMakeLists.txt
+
+/// An integer >= 1, with a message that says so (CLI11's PositiveNumber prints its range as
+/// 0 to 1.8e308 in full, 300 digits).
+const CLI::Validator kAtLeastOne(
+    [](std::string& text) -> std::string {
+      std::size_t end = 0;
+      long value = 0;
+      try {
+        value = std::stol(text, &end);
+      } catch (const std::exception&) {
+        end = 0;
+      }
+      if (end != text.size() || value < 1) return "must be an integer >= 1, not '" + text + "'";
+      return "";
+    },
+    "INTEGER >= 1");
 
 // ---------------------------------------------------------------------------------------------
 // gannet run [CASE.toml] [--set PATH=VALUE]... [--out DIR] [--allow-large] | gannet run --resume
@@ -118,6 +135,7 @@ int run_command(const RunOptions& opt) {
                                     fmt::format("<default case {}>", cases::kDefaultCaseName),
                                     opt.overrides)
           : cases::read_case_file(opt.case_file, opt.overrides));
+  cases::check_run_size(def, opt.allow_large);
   return cases::run_case(def, opt.out_dir, opt.control);
 }
 
@@ -144,7 +162,7 @@ CLI::App* setup_render(CLI::App& app, RenderCliOptions& opt) {
       ->capture_default_str();
   render->add_option("--every", opt.every, "Render every N-th frame of fluid.pvd")
       ->type_name("N")
-      ->check(CLI::PositiveNumber)
+      ->check(kAtLeastOne)
       ->capture_default_str();
   render->footer(
       "Writes RUN_DIR/render/frame_00000.png, ... (1280x720), view.json (the world-to-pixel "
@@ -199,7 +217,7 @@ CLI::App* setup_validate(CLI::App& app, ValidateCliOptions& opt) {
       ->capture_default_str();
   validate->add_option("--jobs", opt.jobs, "Runs at a time (default: the number of cores)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(kAtLeastOne);
   validate->footer(
       "Each run is a child `gannet run` of this program, into DIR/runs/<run>/ with its log "
       "there.\nDIR gets report.md (every check, its reference, value, tolerance and PASS/FAIL), "
@@ -247,6 +265,17 @@ int main(int argc, char** argv) {
   const CLI::App* validate = setup_validate(app, validate_options);
 
   try {
+    // A first word that is neither an option nor a command: name it (CLI11 would only say that
+    // a command is required).
+    const std::string first = argc > 1 ? argv[1] : "";
+    if (!first.empty() && first[0] != '-' && first != "run" && first != "render" &&
+        first != "validate") {
+      std::cerr << fmt::format(
+          "gannet: error: unknown command '{}'; the commands are run, render and validate\n"
+          "Run with --help for more information.\n",
+          first);
+      return kExitBadInput;
+    }
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -12,6 +12,7 @@
 #include <limits>
 #include <sstream>
 
+#include "cases/case_checks.hpp"
 #include "cases/case_reader.hpp"
 #include "cases/checkpoint.hpp"
 #include "cases/run_folder.hpp"
@@ -357,7 +358,7 @@ class Progress {
     if (!last && wall - printed_ < (tty_ ? 0.25 : 5.0)) return;
     printed_ = wall;
     const double done = t - first_time_;
-    const double eta = done > 0 ? wall * (end_ - t) / done : 0.0;
+    const double eta = done > 0 ? std::max(0.0, wall * (end_ - t) / done) : 0.0;
     const std::string eta_text =
         std::isfinite(eta) && eta < 1e9 ? fmt::format("{:6.1f} s", eta) : std::string("     ? s");
     std::fprintf(stderr, "%sstep %6ld  t = %.4e / %.4e s  %7.2f ms/step  ETA %s%s",
@@ -480,8 +481,9 @@ class TimeLoop {
                    wall > 0 ? 100.0 * checkpoint_seconds_ / wall : 0.0, wall);
     if (output_.linear_fallbacks() > 0)
       std::fprintf(stderr,
-                   "gannet: note: FGMRES handed %ld linear solve(s) to UMFPACK (its Schur "
-                   "factorization failed, or it did not converge)\n",
+                   "gannet: note: FGMRES handed %ld linear solve(s) to UMFPACK, for the rest of "
+                   "their step (its Schur factorization failed, or its scaled residual stayed "
+                   "above 1e-9)\n",
                    output_.linear_fallbacks());
   }
 
@@ -556,6 +558,8 @@ int run_case(const CaseDef& def, const fs::path& out_dir, const RunControl& cont
   prepare_run_folder(out_dir);
   const std::string resolved = resolved_text(def);
   write_file_atomically(out_dir / "case.resolved.toml", resolved);
+  for (const std::string& w : case_warnings(def))
+    std::fprintf(stderr, "gannet: warning: %s\n", w.c_str());
 
   auto sim = build_simulation(def);
   sim->initialize();

@@ -156,14 +156,9 @@ class FgmresSolver final : public LinearSolver {
       fallback_ = true;
     }
     ++stats.fallbacks;
-    if (!umfpack_) {
-      umfpack_ = std::make_unique<UmfpackSolver>();
-      fmt::print(stderr,
-                 "gannet: FGMRES did not solve a system of {} unknowns (its Schur factorization "
-                 "failed, or the scaled residual stayed above {:.0e} after {} iterations); UMFPACK "
-                 "solves the rest of that step. Later fallbacks are counted, not logged.\n",
-                 a.rows(), kKrylovTolerance, kMaxIterations);
-    }
+    // Counted in SolveStats (StepStats::linear_fallbacks); the program reports them once, after
+    // the run or its failure, rather than a line here in the middle of the progress.
+    if (!umfpack_) umfpack_ = std::make_unique<UmfpackSolver>();
     if (!umfpack_has_pattern_) {
       umfpack_->new_pattern(is_pressure_);
       umfpack_has_pattern_ = true;

@@ -7,14 +7,18 @@
 #include <system_error>
 
 #include "common/atomic_file.hpp"
+#include "common/error.hpp"
 
 namespace gannet::postproc::detail {
 
 namespace {
-// Rethrows the current std::runtime_error as is when it names `path`, else with `path` prefixed.
+// Rethrows the current std::runtime_error as is when it names `path`, else with `path` prefixed,
+// of the same kind (an EnvironmentError stays one).
 [[noreturn]] void rethrow_naming(const std::filesystem::path& path, const std::runtime_error& e) {
   if (std::string_view(e.what()).find(path.string()) != std::string_view::npos) throw;
-  throw std::runtime_error(fmt::format("cannot write '{}': {}", path.string(), e.what()));
+  const std::string message = fmt::format("cannot write '{}': {}", path.string(), e.what());
+  if (dynamic_cast<const EnvironmentError*>(&e) != nullptr) throw EnvironmentError(message);
+  throw std::runtime_error(message);
 }
 }  // namespace
 

@@ -9,8 +9,10 @@
 #include <vtkActor2D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCommand.h>
 #include <vtkDataSetMapper.h>
 #include <vtkDoubleArray.h>
+#include <vtkExecutive.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
@@ -30,6 +32,7 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkWindowToImageFilter.h>
 #include <vtkXMLPolyDataReader.h>
+#include <vtkXMLReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <algorithm>
@@ -159,10 +162,75 @@ std::string field_title(RenderField f) {
   return {};
 }
 
+/// Collects the errors VTK reports on an object, which it would otherwise print raw.
+class ErrorSink : public vtkCommand {
+ public:
+  static ErrorSink* New() { return new ErrorSink; }
+  void Execute(vtkObject*, unsigned long, void* data) override {
+    if (first.empty() && data != nullptr) first = static_cast<const char*>(data);
+  }
+  std::string first;
+};
+
+/// VTK's own text of an error: the line after "ERROR: In <file>, line <n>", without the object's
+/// address.
+std::string vtk_reason(const std::string& raw) {
+  std::istringstream in(raw);
+  std::string line, reason;
+  while (std::getline(in, line))
+    if (!line.empty() && line.rfind("ERROR:", 0) != 0) {
+      reason = line;
+      break;
+    }
+  const std::size_t colon = reason.find("): ");
+  if (colon != std::string::npos) reason = reason.substr(colon + 3);
+  while (!reason.empty() && (reason.back() == ' ' || reason.back() == '.')) reason.pop_back();
+  return reason;
+}
+
+/// Reads `file` with `reader`, VTK's messages kept quiet; throws InputError (exit 2) naming the
+/// file when it is empty, cut short or not a VTK XML file of `what`.
+void read_quietly(vtkXMLReader& reader, const fs::path& file, const char* what) {
+  const std::string fix =
+      "Re-run the case to rewrite its output (gannet run CASE --out DIR), or remove the frame's "
+      "DataSet line from the .pvd";
+  std::error_code ec;
+  if (fs::file_size(file, ec) == 0 && !ec)
+    throw InputError({file.string(), 0}, "", fmt::format("the {} file is empty (0 bytes)", what),
+                     fix);
+  // A whole VTK XML file ends with its closing tag; VTK reads a file cut inside its appended
+  // binary data without a word, and would draw what it made of it.
+  {
+    std::ifstream in(file, std::ios::binary);
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    std::string tail(static_cast<std::size_t>(std::min<std::streamoff>(size, 64)), '\0');
+    in.seekg(size - static_cast<std::streamoff>(tail.size()));
+    in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+    if (!in || tail.find("</VTKFile>") == std::string::npos)
+      throw InputError(
+          {file.string(), 0}, "",
+          fmt::format("the {} file is cut short: it does not end with </VTKFile>", what), fix);
+  }
+  vtkNew<ErrorSink> sink;
+  reader.SetFileName(file.c_str());
+  reader.AddObserver(vtkCommand::ErrorEvent, sink);
+  reader.GetExecutive()->AddObserver(vtkCommand::ErrorEvent, sink);
+  const vtkTypeBool display = vtkObject::GetGlobalWarningDisplay();
+  vtkObject::GlobalWarningDisplayOff();  // the XML parser inside reports to no observer
+  const int ok = reader.GetExecutive()->Update();
+  vtkObject::SetGlobalWarningDisplay(display);
+  if (ok != 1 || !sink->first.empty())
+    throw InputError(
+        {file.string(), 0}, "",
+        fmt::format("cannot read the {} file: it is cut short or damaged{}", what,
+                    sink->first.empty() ? "" : " (VTK: " + vtk_reason(sink->first) + ")"),
+        fix);
+}
+
 vtkSmartPointer<vtkUnstructuredGrid> read_fluid(const fs::path& file, RenderField field) {
   vtkNew<vtkXMLUnstructuredGridReader> reader;
-  reader->SetFileName(file.c_str());
-  reader->Update();
+  read_quietly(*reader, file, "fluid");
   vtkSmartPointer<vtkUnstructuredGrid> grid = reader->GetOutput();
   const std::string fix = "Re-run the case to rewrite its output, or pick another run folder";
   if (grid == nullptr) throw InputError({file.string(), 0}, "", "cannot read the fluid file", fix);
@@ -191,8 +259,7 @@ vtkSmartPointer<vtkUnstructuredGrid> read_fluid(const fs::path& file, RenderFiel
 
 vtkSmartPointer<vtkPolyData> read_targets(const fs::path& file) {
   vtkNew<vtkXMLPolyDataReader> reader;
-  reader->SetFileName(file.c_str());
-  reader->Update();
+  read_quietly(*reader, file, "targets");
   vtkSmartPointer<vtkPolyData> poly = reader->GetOutput();
   if (poly == nullptr)
     throw InputError({file.string(), 0}, "", "cannot read the targets file",
@@ -259,7 +326,9 @@ RenderResult render_run(const RenderOptions& opt) {
   std::error_code ec;
   if (!fs::is_directory(run, ec))
     throw InputError(
-        {run.string(), 0}, "", fmt::format("the run folder '{}' does not exist", run.string()),
+        {run.string(), 0}, "",
+        fs::exists(run, ec) ? fmt::format("'{}' is a file, not a run folder", run.string())
+                            : fmt::format("the run folder '{}' does not exist", run.string()),
         "Give the --out folder of a run: gannet run --out DIR, then gannet render DIR");
   const fs::path pvd = run / "fluid.pvd";
   if (!fs::is_regular_file(pvd, ec))

@@ -20,9 +20,12 @@
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <cerrno>
 #include <limits>
 #include <stdexcept>
 
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
 #include "postproc/output_file.hpp"
 
 namespace gannet::postproc {
@@ -51,10 +54,12 @@ void write_xml(const std::filesystem::path& path, vtkXMLWriter& writer) {
     writer.RemoveObserver(writer_tag);
     const auto code = writer.GetErrorCode();
     if (ok != 1 || code != vtkErrorCode::NoError) {
-      throw std::runtime_error(fmt::format("cannot write '{}': {}", path.string(),
-                                           code != vtkErrorCode::NoError
-                                               ? vtkErrorCode::GetStringFromErrorCode(code)
-                                               : "the VTK writer failed"));
+      // The frame's data were checked before; what fails now is the disk or the folder.
+      if (code == vtkErrorCode::OutOfDiskSpaceError) throw_write_error(path, ENOSPC);
+      throw EnvironmentError(fmt::format("cannot write '{}': {}", path.string(),
+                                         code != vtkErrorCode::NoError
+                                             ? vtkErrorCode::GetStringFromErrorCode(code)
+                                             : "the VTK writer failed"));
     }
   });
 }

@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "common/error.hpp"
+
 namespace gannet::postproc {
 
 namespace {
@@ -85,7 +87,7 @@ ScopedDisplay::ScopedDisplay() {
 
   const std::string xvfb = find_on_path("Xvfb");
   if (xvfb.empty()) {
-    throw std::runtime_error(
+    throw EnvironmentError(
         "rendering needs an X display: DISPLAY is not set and Xvfb is not installed. "
         "Install it with: apt-get install xvfb xauth");
   }
@@ -103,7 +105,7 @@ ScopedDisplay::ScopedDisplay() {
       return spawn({xvfb, "-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"},
                    io);
     } catch (const SubprocessError& e) {
-      throw std::runtime_error(fmt::format("cannot start Xvfb: {}", e.what()));
+      throw EnvironmentError(fmt::format("cannot start Xvfb: {}", e.what()));
     }
   }();
   const PipeRead got =
@@ -129,8 +131,7 @@ ScopedDisplay::ScopedDisplay() {
       how = fmt::format("it wrote '{}' to -displayfd instead of a display number", number);
     }
     stop(child);
-    throw std::runtime_error(
-        fmt::format("cannot start Xvfb: {} (is /tmp/.X11-unix writable?)", how));
+    throw EnvironmentError(fmt::format("cannot start Xvfb: {} (is /tmp/.X11-unix writable?)", how));
   }
   display_ = ":" + number;
   ::setenv("DISPLAY", display_.c_str(), 1);

@@ -17,8 +17,9 @@ namespace gannet::postproc {
 ///   connections, writes N to the pipe that is its standard output. After that (up to 5 s) it
 ///   sets DISPLAY=:N. The destructor stops that Xvfb (SIGTERM, SIGKILL after 2 s) and restores
 ///   DISPLAY.
-/// Throws std::runtime_error saying "apt-get install xvfb xauth" when Xvfb is not installed, and
-/// std::runtime_error (with the errno text when the system said why) when it does not start.
+/// Throws EnvironmentError (exit 4) saying "apt-get install xvfb xauth" when Xvfb is not
+/// installed, and EnvironmentError (with the errno text when the system said why) when it does
+/// not start.
 class ScopedDisplay {
  public:
   ScopedDisplay();
