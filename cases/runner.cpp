@@ -42,6 +42,32 @@ struct ResolvedProbe {
   std::size_t next_time = 0;        ///< line probe: index of the next time to write
 };
 
+}  // namespace
+
+std::vector<std::string> history_columns(const CaseDef& def, const coupling::Simulation& sim) {
+  std::vector<std::string> c{"step",
+                             "t",
+                             "dt",
+                             "particles",
+                             "elements",
+                             "fragments",
+                             "area",
+                             "kinetic_energy",
+                             "picard_iterations"};
+  for (const auto& t : sim.targets())
+    for (const auto& r : t->report()) c.push_back(t->name() + "." + r.key);
+  for (const auto& p : def.probes)
+    if (p.type == "point") c.push_back(p.name + ".p");
+  c.push_back("penetrations");
+  c.push_back("retries");
+  c.push_back("coupling_iterations");
+  c.push_back("coupling_residual");
+  c.push_back("momentum_x"), c.push_back("momentum_y");
+  c.push_back("reference_volume");
+  return c;
+}
+
+namespace {
 /// Creates dir (and its parents); a failure is the environment's.
 void make_folder(const fs::path& dir) {
   std::error_code ec;
@@ -54,7 +80,7 @@ void make_folder(const fs::path& dir) {
 class RunOutput {
  public:
   RunOutput(const CaseDef& def, const coupling::Simulation& sim, fs::path dir)
-      : def_(def), sim_(sim), dir_(std::move(dir)), history_(history_columns()) {
+      : def_(def), sim_(sim), dir_(std::move(dir)), history_(history_columns(def, sim)) {
     make_folder(dir_ / "vtk");
     make_folder(dir_ / "profiles");
     resolve_probes();
@@ -236,29 +262,6 @@ class RunOutput {
   long linear_fallbacks() const { return linear_fallbacks_; }
 
  private:
-  std::vector<std::string> history_columns() const {
-    std::vector<std::string> c{"step",
-                               "t",
-                               "dt",
-                               "particles",
-                               "elements",
-                               "fragments",
-                               "area",
-                               "kinetic_energy",
-                               "picard_iterations"};
-    for (const auto& t : sim_.targets())
-      for (const auto& r : t->report()) c.push_back(t->name() + "." + r.key);
-    for (const auto& p : def_.probes)
-      if (p.type == "point") c.push_back(p.name + ".p");
-    c.push_back("penetrations");
-    c.push_back("retries");
-    c.push_back("coupling_iterations");
-    c.push_back("coupling_residual");
-    c.push_back("momentum_x"), c.push_back("momentum_y");
-    c.push_back("reference_volume");
-    return c;
-  }
-
   void resolve_probes() {
     const auto& walls = sim_.fluid().walls();
     for (const auto& probe : def_.probes) {

@@ -4,8 +4,11 @@
 // run from its last checkpoint (README, "Restart").
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "cases/case_def.hpp"
+#include "coupling/simulation.hpp"
 
 namespace gannet::cases {
 
@@ -18,6 +21,9 @@ struct RunControl {
   /// 0: never.
   long kill_after_step = 0;
 };
+
+/// The columns of history.csv for the case and its built simulation (README, "The outputs").
+std::vector<std::string> history_columns(const CaseDef& def, const coupling::Simulation& sim);
 
 /// Runs `def` (resolved by resolve_case) into `out_dir`, which it takes over
 /// (prepare_run_folder). Returns kExitSuccess; kExitNumerical after writing the last good state;

@@ -2,8 +2,9 @@
 // for ever or allocate until killed (each must end within 10 s with exit 2), input that used to
 // run into nonsense or an internal error, a full disk and a missing Xvfb (exit 4), damaged
 // frames for render, and an output folder that holds an older run. One test per defect of the
-// issue "Runs that survive"; every command runs under `timeout 10`, so a hang fails the test
-// (timeout's exit 124) instead of stalling the suite.
+// issue "Runs that survive"; every refusal runs under `timeout 10` and every short run under
+// `timeout 120` (room for the ASan build), so a hang fails the test (timeout's exit 124) instead
+// of stalling the suite.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -25,15 +26,16 @@ const std::string kCases = std::string(GANNET_SOURCE_DIR) + "/cases/";
 
 class Robustness : public gannet::test::TempDirTest {
  protected:
-  /// `gannet ARGS` in the test's folder, stopped after 10 s.
-  Result gannet(const std::string& args, const std::string& log = "gannet.log") const {
+  /// `gannet ARGS` in the test's folder, stopped after `seconds`.
+  Result gannet(const std::string& args, const std::string& log = "gannet.log",
+                int seconds = 120) const {
     return gannet::test::run_shell(
-        fmt::format("cd '{}' && timeout 10 '{}' {}", dir_.string(), GANNET_BINARY, args),
+        fmt::format("cd '{}' && timeout {} '{}' {}", dir_.string(), seconds, GANNET_BINARY, args),
         dir_ / log);
   }
   /// Expects exit 2 within 10 s, the message holding each of `parts`.
   void expect_refused(const std::string& args, const std::vector<std::string>& parts) const {
-    const Result r = gannet(args);
+    const Result r = gannet(args, "refused.log", 10);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
     for (const std::string& p : parts) EXPECT_TRUE(contains(r.output, p)) << args;
   }
@@ -177,7 +179,7 @@ TEST_F(Robustness, AFullDiskIsAnEnvironmentFailure) {
       dir_ / "probe.log");
   if (probe.code != 0) GTEST_SKIP() << "cannot mount a tmpfs here: " << probe.output;
   const Result r = gannet::test::run_shell(
-      fmt::format("unshare -m sh -c 'mount -t tmpfs -o size=256k tmpfs {0} && timeout 10 {1} run "
+      fmt::format("unshare -m sh -c 'mount -t tmpfs -o size=256k tmpfs {0} && timeout 120 {1} run "
                   "{2}jet_plate.toml --set output.vtk_interval=3.4e-5 --set output.progress=false "
                   "--out {0}/run'",
                   disk.string(), GANNET_BINARY, kCases),
@@ -190,7 +192,7 @@ TEST_F(Robustness, AFullDiskIsAnEnvironmentFailure) {
 TEST_F(Robustness, AFileSizeLimitIsAnEnvironmentFailure) {
   // ulimit -f, its SIGXFSZ ignored: the write fails with EFBIG, exit 4.
   const Result r = gannet::test::run_shell(
-      fmt::format("trap '' XFSZ; ulimit -f 64; cd '{}' && timeout 10 '{}' run '{}jet_plate.toml' "
+      fmt::format("trap '' XFSZ; ulimit -f 64; cd '{}' && timeout 120 '{}' run '{}jet_plate.toml' "
                   "--set output.vtk_interval=3.4e-5 --set output.progress=false --out run",
                   dir_.string(), GANNET_BINARY, kCases),
       dir_ / "limit.log");
@@ -205,7 +207,7 @@ TEST_F(Robustness, NoXvfbIsAnEnvironmentFailure) {
                 .code,
             0);
   const Result r = gannet::test::run_shell(
-      fmt::format("cd '{}' && timeout 10 env -u DISPLAY PATH=/nonexistent '{}' render run",
+      fmt::format("cd '{}' && timeout 120 env -u DISPLAY PATH=/nonexistent '{}' render run",
                   dir_.string(), GANNET_BINARY),
       dir_ / "render.log");
   EXPECT_EQ(r.code, 4) << r.output;
@@ -257,7 +259,7 @@ TEST_F(Robustness, TheJetCasesHeaderExampleRuns) {
   ASSERT_NE(at, std::string::npos);
   const std::string example = text.substr(at + 11, text.find('\n', at) - at - 11);
   const Result r = gannet::test::run_shell(
-      fmt::format("cd '{}' && timeout 10 '{}' {} --set time.end=1e-4 --set output.progress=false "
+      fmt::format("cd '{}' && timeout 120 '{}' {} --set time.end=1e-4 --set output.progress=false "
                   "--out '{}'",
                   GANNET_SOURCE_DIR, GANNET_BINARY, example.substr(example.find("run")),
                   (dir_ / "run").string()),
