@@ -68,8 +68,16 @@ struct ElasticBeamDef {
   int max_order = 2;
 };
 
+/// The most elements a beam may have: its nodal arrays stay small, and the run's size check
+/// (cases/) weighs IDA's dense Jacobian against the machine's memory.
+inline constexpr int kMaxElements = 100000;
+
 /// The first problem of a beam's definition, naming its field, or nullopt.
 std::optional<DefProblem> check(const ElasticBeamDef& def);
+
+/// The memory the beam's IDA needs, bytes: its dense Jacobian and its LU, of (2 unknowns)^2
+/// doubles each, with up to 6 unknowns per node. @pre check(def) finds nothing.
+double ida_memory_estimate(const ElasticBeamDef& def);
 
 /// An elastic beam target. State: nodal displacements u, w (m), rotations theta (rad) and their
 /// rates, per node from `start` to `end`; time t (s), from 0.
@@ -108,6 +116,11 @@ class ElasticBeam final : public Target {
   /// Restores the saved y, y' and t; the next advance() re-initialises IDA there.
   /// @pre save_state() was called (else std::logic_error).
   void restore_state() override;
+  /// y, y', t, the wall loads and IDA's counters. IDA's own history (order, step size,
+  /// differences) never crosses a step: every step starts it again (save_state()), so the next
+  /// advance() from a read state is the one from the written state.
+  void write_state(serial::Writer& out) const override;
+  void read_state(serial::Reader& in) override;
   /// "fx", "fy" (the fluid's total force, N/m), "<monitor>.ux", "<monitor>.uy" for each monitor
   /// (m), "kinetic_energy", "strain_energy" (J/m), then IDA's statistics since the start:
   /// "ida_steps", "ida_error_test_failures", "ida_newton_failures" (counts).
@@ -203,6 +216,8 @@ class ElasticBeam final : public Target {
   void setup_wall();
   void setup_monitors();
   void setup_integrator();
+  /// IDA, set up at the first call.
+  IdaIntegrator& integrator();
   AxisPoint axis_point(double s) const;
 
   // The full dof vectors (3 per node) from the free unknowns, and back.
@@ -253,8 +268,9 @@ class ElasticBeam final : public Target {
     double t = 0.0;
   };
   std::optional<Saved> saved_;
-  bool restart_ = true;  // the next advance() re-initialises IDA
-  std::unique_ptr<IdaIntegrator> ida_;
+  bool restart_ = true;                 // the next advance() re-initialises IDA
+  std::unique_ptr<IdaIntegrator> ida_;  // from the first advance()
+  IdaStats initial_stats_;              // the counters IDA starts from (a resumed run's)
 };
 
 }  // namespace gannet::structure

@@ -10,6 +10,11 @@
 
 #include "common/vec2.hpp"
 
+namespace gannet::serial {
+class Writer;
+class Reader;
+}  // namespace gannet::serial
+
 namespace gannet::structure {
 
 /// A target's wall as the fluid sees it: nodes in order along its surface.
@@ -18,6 +23,9 @@ struct WallGeometry {
   std::vector<double> vx, vy;  ///< node velocities at t^{n+1}, m/s
   bool closed = false;         ///< the last node joins the first
 };
+
+/// The most wall nodes a target may have: its check() refuses a node_spacing that gives more.
+inline constexpr double kMaxWallNodes = 1e6;
 
 /// What is wrong with a target's definition (its *Def struct), as its check() finds it.
 struct DefProblem {
@@ -70,6 +78,12 @@ class Target {
   virtual void save_state() = 0;
   /// Restores the last saved state.
   virtual void restore_state() = 0;
+  /// Writes its state between two steps (what the next advance() starts from, and what
+  /// report() reads) into a run's checkpoint, bit for bit (common/serial.hpp).
+  virtual void write_state(serial::Writer& out) const = 0;
+  /// Reads what write_state() wrote, into a target built from the same definition, which then
+  /// goes on exactly as the one that wrote it. Throws serial::FormatError.
+  virtual void read_state(serial::Reader& in) = 0;
   /// What it reports (force, displacement, energy), always the same keys in the same order.
   virtual std::vector<Reported> report() const = 0;
 };
