@@ -50,11 +50,13 @@ struct TargetDef {
 
 /// A probe on a target's wall.
 struct ProbeDef {
-  std::string name;            ///< unique; history column <name>.p for a point probe
-  std::string type = "point";  ///< "point" (pressure at the wall node nearest `at`) or "line"
-  std::string target;          ///< name of the target it reads
-  Vec2 at{0.0, 0.0};           ///< point probe: where, m
-  std::vector<double> times;   ///< line probe: output times, s (each >= 0)
+  std::string name;  ///< unique; history column <name>.p (point), <name>.x and <name>.y (front)
+  /// "point" (pressure at the wall node nearest `at`), "line" (pressure along the target at
+  /// `times`) or "front" (the end of the wet run of wall nodes from the node nearest `at`)
+  std::string type = "point";
+  std::string target;         ///< name of the target it reads
+  Vec2 at{0.0, 0.0};          ///< point and front probes: where, m
+  std::vector<double> times;  ///< line probe: output times, s (each >= 0)
   SourceLocation where;
 };
 

@@ -343,7 +343,7 @@ class Reader {
       ProbeDef p;
       p.where = s.where();
       p.name = s.name();
-      p.type = s.choice("type", p.type, {"point", "line"});
+      p.type = s.choice("type", p.type, {"point", "line", "front"});
       p.target = s.text("target", std::nullopt);
       const bool known = std::any_of(def.targets.begin(), def.targets.end(),
                                      [&](const TargetDef& t) { return t.name == p.target; });
@@ -355,11 +355,11 @@ class Reader {
                               names.empty() ? "(none)" : fmt::format("{}", fmt::join(names, ", "))),
                   "Set target to the name of a [[target]]");
       }
-      const bool point = p.type == "point";
+      const bool point = p.type != "line";  // a point or a front probe: at one place
       const std::string_view unused = point ? "times" : "at";
       if (s.has(unused))
         s.fail_at(unused, fmt::format("is not used by a {} probe", p.type),
-                  "Remove it: a point probe takes `at`, a line probe `times`");
+                  "Remove it: a point or front probe takes `at`, a line probe `times`");
       if (point) {
         p.at = s.vec2("at", std::nullopt, "m", "[0.0, 0.0]");
       } else {
@@ -540,7 +540,7 @@ CaseDef resolve_case(CaseDef def) {
                        "Enlarge [domain] box, or set box = \"auto\"");
   }
   for (const ProbeDef& p : def.probes) {
-    if (p.type != "point") continue;
+    if (p.type == "line") continue;
     const auto t = std::find_if(def.targets.begin(), def.targets.end(),
                                 [&](const TargetDef& x) { return x.name == p.target; });
     if (t == def.targets.end())
@@ -679,7 +679,7 @@ std::string to_toml(const CaseDef& def) {
     w.line("name", toml_quoted(p.name));
     w.line("type", toml_quoted(p.type));
     w.line("target", toml_quoted(p.target));
-    if (p.type == "point") {
+    if (p.type != "line") {
       w.line("at", toml_vec(p.at), "m");
     } else {
       std::vector<std::string> times;

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -34,13 +35,19 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-/// A probe resolved to wall-node indices of the fluid's wall arrays.
+/// A probe resolved to wall-node indices of the fluid's wall arrays. Its only state is a line
+/// probe's next time, which the checkpoints hold; a point or front probe reads the step's
+/// loads or mesh afresh at every row.
 struct ResolvedProbe {
   const ProbeDef* def;
-  std::size_t node = 0;             ///< point probe: the wall node nearest `at`
-  std::size_t first = 0, last = 0;  ///< line probe: the target's nodes [first, last)
+  std::size_t node = 0;             ///< point and front probe: the wall node nearest `at`
+  std::size_t first = 0, last = 0;  ///< the target's nodes [first, last)
+  bool closed = false;              ///< the target's last node joins its first
   std::size_t next_time = 0;        ///< line probe: index of the next time to write
 };
+static_assert(serial::field_count<ResolvedProbe>() == 6,
+              "a member of ResolvedProbe that changes during a run must go into "
+              "RunOutput::write_state and resume: list it there, then here");
 
 }  // namespace
 
@@ -57,7 +64,11 @@ std::vector<std::string> history_columns(const CaseDef& def, const coupling::Sim
   for (const auto& t : sim.targets())
     for (const auto& r : t->report()) c.push_back(t->name() + "." + r.key);
   for (const auto& p : def.probes)
-    if (p.type == "point") c.push_back(p.name + ".p");
+    if (p.type == "point") {
+      c.push_back(p.name + ".p");
+    } else if (p.type == "front") {
+      c.push_back(p.name + ".x"), c.push_back(p.name + ".y");
+    }
   c.push_back("penetrations");
   c.push_back("retries");
   c.push_back("coupling_iterations");
@@ -173,6 +184,11 @@ class RunOutput {
         row.push_back(loads.p[probe.node]);
         continue;
       }
+      if (probe.def->type == "front") {
+        const Vec2 front = wet_front(probe);
+        row.push_back(front.x), row.push_back(front.y);
+        continue;
+      }
       while (probe.next_time < probe.def->times.size() &&
              sim_.time() >= probe.def->times[probe.next_time] - 0.5 * dt)
         write_profile(probe, probe.def->times[probe.next_time++]);
@@ -274,6 +290,7 @@ class RunOutput {
       while (k < def_.targets.size() && def_.targets[k].name != probe.target) ++k;
       ResolvedProbe r{&probe};
       r.first = sim_.wall_offset(k), r.last = sim_.wall_offset(k + 1);
+      r.closed = sim_.targets()[k]->wall().closed;
       double best = std::numeric_limits<double>::infinity();
       for (std::size_t j = r.first; j < r.last; ++j) {
         const double d = std::hypot(walls.x[j] - probe.at.x, walls.y[j] - probe.at.y);
@@ -281,6 +298,48 @@ class RunOutput {
       }
       probes_.push_back(r);
     }
+  }
+
+  /// A front probe's position, m: of the unbroken run of wet wall nodes (vertices of the
+  /// mesh's triangles) of its target that holds its node, the end farther from that node along
+  /// the target (the forward end, towards the target's last node, on a tie); the node itself
+  /// when it is dry. On a closed target the run may pass from the last node to the first, and
+  /// when the whole outline is wet the front is the node halfway round from its node.
+  Vec2 wet_front(const ResolvedProbe& probe) const {
+    const auto& fluid = sim_.fluid();
+    const auto& walls = fluid.walls();
+    const auto& in_element = fluid.mesh().in_element;
+    const std::size_t np = fluid.particles().size(), n = probe.last - probe.first;
+    auto wet = [&](std::size_t j) { return np + j < in_element.size() && in_element[np + j]; };
+    auto at = [&](std::size_t j) { return Vec2{walls.x[j], walls.y[j]}; };
+    // The neighbour of node j along the target, forward or backward; j itself at an open end.
+    auto neighbour = [&](std::size_t j, bool forward) {
+      if (forward) return j + 1 < probe.last ? j + 1 : probe.closed ? probe.first : j;
+      return j > probe.first ? j - 1 : probe.closed ? probe.last - 1 : j;
+    };
+    if (!wet(probe.node)) return at(probe.node);
+    std::array<std::size_t, 2> end{probe.node, probe.node};
+    std::array<double, 2> along{0.0, 0.0};  // arc length from the node to each end, m
+    std::size_t nodes = 1;                  // in the run
+    for (const bool forward : {true, false}) {
+      std::size_t& j = end[forward ? 0 : 1];
+      for (std::size_t k = neighbour(j, forward); k != j && wet(k) && nodes < n;
+           k = neighbour(j, forward)) {
+        along[forward ? 0 : 1] += norm(at(k) - at(j));
+        j = k, ++nodes;
+      }
+    }
+    if (probe.closed && nodes == n && n > 1) {  // wet all round: halfway round, forward
+      const double half = 0.5 * (along[0] + along[1] + norm(at(end[1]) - at(end[0])));
+      std::size_t j = probe.node;
+      for (double s = 0.0; s < half;) {
+        const std::size_t k = neighbour(j, true);
+        s += norm(at(k) - at(j));
+        j = k;
+      }
+      return at(j);
+    }
+    return at(along[0] >= along[1] ? end[0] : end[1]);
   }
 
   void write_profile(const ResolvedProbe& probe, double time) {

@@ -296,6 +296,71 @@ TEST_F(CaseReader, ProbeFarFromTargetIsAnError) {
   expect_located(m, kProbeTargetLine - 2, "probe.center.at");
 }
 
+// kValid's probe as a front probe: `type` after its target, so that `at` is a line further down.
+std::string front_probe(const std::string& at_line = "at = [0.0, 0.0]") {
+  return test::with_line(with_line(kProbeTargetLine, "target = \"plate\"\ntype = \"front\""),
+                         kProbeTargetLine + 2, at_line);
+}
+
+TEST_F(CaseReader, FrontProbeTakesAPoint) {
+  // A front probe is read with its `at`, as a point probe, and has no times.
+  const CaseDef def = resolve_case(read_case_string(front_probe("at = [0.01, 0.0]"), "t", {}));
+  ASSERT_EQ(def.probes.size(), 1u);
+  EXPECT_EQ(def.probes[0].type, "front");
+  EXPECT_EQ(def.probes[0].at.x, 0.01);
+  EXPECT_TRUE(def.probes[0].times.empty());
+}
+
+TEST_F(CaseReader, FrontProbeWithTimesIsAnError) {
+  // `times` belongs to a line probe: located at the key, and the message says which type takes
+  // which key.
+  const int times_line = kProbeTargetLine + 2;
+  const std::string m =
+      error_of(test::with_line(front_probe(), times_line, "at = [0.0, 0.0]\ntimes = [0.001]"));
+  expect_located(m, times_line + 1, "probe.center.times");
+  EXPECT_TRUE(contains(m, "is not used by a front probe"));
+  EXPECT_TRUE(contains(m, "a point or front probe takes `at`"));
+}
+
+TEST_F(CaseReader, FrontProbeWithoutAtIsAnError) {
+  // `at` is required, as for a point probe.
+  const std::string m =
+      error_of(test::without_lines(front_probe(), kProbeTargetLine + 2, kProbeTargetLine + 2));
+  EXPECT_TRUE(contains(m, "'probe.center.at'"));
+  EXPECT_TRUE(contains(m, "is required but missing"));
+}
+
+TEST_F(CaseReader, FrontProbeFarFromTargetIsAnError) {
+  // As a point probe: `at` within 2 spacings of the target.
+  const std::string m = error_of(front_probe("at = [0.0, 0.005]"));
+  expect_located(m, kProbeTargetLine - 2, "probe.center.at");
+  EXPECT_TRUE(contains(m, "farther than 2 spacings"));
+}
+
+TEST_F(CaseReader, UnknownProbeTypeListsTheTypes) {
+  // The message lists the three types.
+  const std::string m =
+      error_of(test::with_line(front_probe(), kProbeTargetLine + 1, "type = \"edge\""));
+  expect_located(m, kProbeTargetLine + 1, "probe.center.type");
+  EXPECT_TRUE(contains(m, "\"point\", \"line\" or \"front\""));
+}
+
+TEST_F(CaseReader, FrontProbeRoundTripsExactly) {
+  // to_toml writes a front probe's type and `at`, and reads back the same probe.
+  const CaseDef raw = read_case_string(front_probe("at = [0.030000000000000002, 1e-20]"), "t", {});
+  for (const CaseDef& def : {raw, resolve_case(raw)}) {
+    const std::string text = to_toml(def);
+    SCOPED_TRACE(text);
+    EXPECT_TRUE(contains(text, "type = \"front\""));
+    EXPECT_FALSE(contains(text, "times ="));
+    const CaseDef again = read_case_string(text, "<to_toml>", {});
+    ASSERT_EQ(again.probes.size(), 1u);
+    EXPECT_EQ(again.probes[0].type, "front");
+    EXPECT_EQ(again.probes[0].at.x, def.probes[0].at.x);
+    EXPECT_EQ(again.probes[0].at.y, def.probes[0].at.y);
+  }
+}
+
 TEST_F(CaseReader, MissingFileIsAnError) {
   // A case file that does not exist is bad input, named in the message.
   path_ = dir_ / "no_such_case.toml";
