@@ -109,12 +109,16 @@ History read_history(const fs::path& file) {
 
 class FrontProbe : public gannet::test::TempDirTest {
  protected:
+  /// Runs `gannet ARGS`; returns its exit code.
+  int gannet(const std::string& args) const {
+    const gannet::test::CommandResult r =
+        gannet::test::run_shell(fmt::format("'{}' {}", GANNET_BINARY, args), dir_ / "gannet.log");
+    return r.code;
+  }
   /// Runs gannet on `args` into the test's folder out/; returns its history.
   History run(const std::string& args) const {
-    const gannet::test::CommandResult r = gannet::test::run_shell(
-        fmt::format("'{}' run {} --out '{}'", GANNET_BINARY, args, (dir_ / "out").string()),
-        dir_ / "gannet.log");
-    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(gannet(fmt::format("run {} --out '{}'", args, (dir_ / "out").string())), 0)
+        << read_text(dir_ / "gannet.log");
     return read_history(dir_ / "out" / "history.csv");
   }
 };
@@ -143,6 +147,23 @@ TEST_F(FrontProbe, TheSurgeFrontRunsAlongTheFloorAsTheColumnFalls) {
   // sqrt(g/a) = 1.9, H = h/(2a)): the front has run past 2.5 a, the column fallen below 0.8 x 2a.
   EXPECT_GT(x.back(), 2.5 * kA);
   EXPECT_LT(cy.back(), 0.8 * 2 * kA);
+}
+
+TEST_F(FrontProbe, AStoppedRunResumesToTheSameFront) {
+  // The probe reads each step's mesh and keeps no state of its own: a run stopped at 0.06 s, as
+  // the front runs, and resumed writes the history of the run that was not stopped.
+  const fs::path file = write(kColumn);
+  ASSERT_EQ(gannet(fmt::format("run '{}' --out '{}'", file.string(), (dir_ / "whole").string())),
+            0);
+  const fs::path stopped = dir_ / "stopped";
+  ASSERT_EQ(
+      gannet(fmt::format("run '{}' --out '{}' --stop-after 60", file.string(), stopped.string())),
+      143);
+  ASSERT_EQ(gannet(fmt::format("run --resume '{}'", stopped.string())), 0)
+      << read_text(dir_ / "gannet.log");
+  const std::string whole = read_text(dir_ / "whole" / "history.csv");
+  EXPECT_NE(whole.find("front.x"), std::string::npos);
+  EXPECT_TRUE(whole == read_text(stopped / "history.csv"));
 }
 
 TEST_F(FrontProbe, OnAClosedTargetTheWetRunPassesTheFirstNode) {
