@@ -12,8 +12,8 @@ namespace gannet::fluid {
 enum class WallCondition {
   /// The wall does not slip, and its boundary layer, far thinner than h at the Reynolds numbers
   /// of an impact, is modelled below the mesh (Stokes' first problem): the wall nodes slide with
-  /// the fluid and the layer's shear mu u / sqrt(pi nu t) acts on them, t the time they have
-  /// been wet.
+  /// the fluid, and the layer's shear mu u / sqrt(pi nu t) (u the near-wall particles' slip, t
+  /// the time the node has been wet) brakes those particles and loads the wall.
   no_slip,
   /// The paper's no slip: the wall nodes take the wall's velocity, which puts the boundary layer
   /// into the first layer of elements.

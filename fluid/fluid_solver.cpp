@@ -92,7 +92,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   clock = Clock::now();
   const std::size_t np = P.size(), nw = walls.size(), nn = np + nw;
   // The wall nodes slide under free slip and under the modelled no slip, whose boundary layer's
-  // shear then acts on them.
+  // shear then acts on the particles next to them.
   const bool slip = def_.wall_condition != WallCondition::no_slip_nodal;
   const std::vector<Vec2> tangents =
       slip ? wall_tangents(walls) : std::vector<Vec2>{};  // at t^{n+1}

@@ -18,6 +18,7 @@
 
 #include "common/error.hpp"
 #include "validation/metrics.hpp"
+#include "validation/plan.hpp"
 #include "validation/report.hpp"
 #include "validation/validate.hpp"
 
@@ -267,6 +268,40 @@ TEST(ValidateMetrics, RmsAtSamplesOfAShiftedCurve) {
   EXPECT_FALSE(rms_at_samples(t, y, std::vector<double>{5.0}, std::vector<double>{1.0}));
 }
 
+TEST(ValidateMetrics, MeanAbsAtSamplesInAWindow) {
+  // y = 2 t against y_ref = 2 t + 0.3 and 2 t - 0.1 inside [0.5, 2]: mean |Δ| 0.2; the samples
+  // outside the window or the curve are skipped.
+  const std::vector<double> t{0.0, 1.0, 2.0}, y{0.0, 2.0, 4.0};
+  const auto r = mean_abs_at_samples(t, y, std::vector<double>{0.25, 1.0, 1.5, 3.0},
+                                     std::vector<double>{9.0, 2.3, 2.9, 9.0}, 0.5, 2.0);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->value, 0.2, 1e-12);
+  EXPECT_EQ(r->samples, 2u);
+  EXPECT_FALSE(
+      mean_abs_at_samples(t, y, std::vector<double>{0.25}, std::vector<double>{1.0}, 0.5, 2.0));
+}
+
+TEST(ValidateMetrics, SplitTakesTheTwoLargestFragmentsAsHalvesLeftAndRight) {
+  // Four fragments: the two largest (3 on the right, 2.5 on the left) are the halves, the
+  // others (0.3 and 0.2) the spray.
+  const Split s =
+      split_of(std::vector<double>{0.3, 3.0, 0.2, 2.5}, std::vector<double>{0.0, 1.0, 5.0, -0.9},
+               std::vector<double>{0.1, -2.0, 0.3, -2.1});
+  EXPECT_DOUBLE_EQ(s.total, 6.0);
+  EXPECT_DOUBLE_EQ(s.left_area, 2.5);
+  EXPECT_DOUBLE_EQ(s.right_area, 3.0);
+  EXPECT_DOUBLE_EQ(s.left_cx, -0.9);
+  EXPECT_DOUBLE_EQ(s.right_cy, -2.0);
+  EXPECT_EQ(s.spray_count, 2u);
+  EXPECT_NEAR(s.spray_area, 0.5, 1e-15);
+  EXPECT_NEAR(s.smaller_share(), 2.5 / 6.0, 1e-15);
+  // One body is no split.
+  const Split one =
+      split_of(std::vector<double>{1.0}, std::vector<double>{0.0}, std::vector<double>{0.0});
+  EXPECT_EQ(one.smaller_share(), 0.0);
+  EXPECT_EQ(one.spray_count, 0u);
+}
+
 // ---------------------------------------------------------------------------------------------
 // The report
 
@@ -341,18 +376,38 @@ TEST(ValidateReport, ExitStatusIsOneWhenACheckFails) {
 // ---------------------------------------------------------------------------------------------
 // Studies and the command line
 
-TEST(ValidateStudies, SelectionKeepsReportOrderAndQuickDropsBirdsAndGate) {
-  EXPECT_EQ(
-      select_studies({}, false),
-      (std::vector<std::string>{"speed", "similarity", "convergence", "profile", "birds", "gate"}));
-  EXPECT_EQ(select_studies({}, true),
-            (std::vector<std::string>{"speed", "similarity", "convergence", "profile"}));
+TEST(ValidateStudies, SelectionKeepsReportOrderAndQuickDropsSimilarityAndTheGate) {
+  EXPECT_EQ(select_studies({}, false),
+            (std::vector<std::string>{"speed", "similarity", "convergence", "profile", "birds",
+                                      "symmetry", "dam_break", "gate"}));
+  EXPECT_EQ(select_studies({}, true), (std::vector<std::string>{"speed", "convergence", "profile",
+                                                                "birds", "symmetry", "dam_break"}));
   EXPECT_EQ(select_studies({"profile", "speed"}, false),
             (std::vector<std::string>{"speed", "profile"}));
   EXPECT_EQ(select_studies({"birds"}, true), (std::vector<std::string>{"birds"}));  // named: run
   EXPECT_EQ(select_studies({"gate", "profile"}, true),
             (std::vector<std::string>{"profile", "gate"}));
   EXPECT_THROW(select_studies({"speed", "sped"}, false), gannet::InputError);
+}
+
+TEST(ValidateStudies, MirrorOverridesFlipTheBodiesAcrossX) {
+  gannet::cases::CaseDef def;
+  gannet::cases::BodyDef jet;
+  jet.name = "jet";
+  jet.center = {0.0, 0.101};
+  jet.velocity = {0.0, -10.0};
+  gannet::cases::BodyDef bird;
+  bird.name = "bird";
+  bird.shape = "bird_hemi";
+  bird.tip = {0.02, 0.015};
+  bird.direction = {0.6, -0.8};
+  bird.velocity = {60.0, -80.0};
+  def.bodies = {jet, bird};
+  EXPECT_EQ(
+      mirror_overrides(def),
+      (std::vector<std::string>{"body.jet.center=[0,0.101]", "body.jet.velocity=[0,-10]",
+                                "body.bird.tip=[-0.02,0.015]", "body.bird.direction=[-0.6,-0.8]",
+                                "body.bird.velocity=[-60,-80]"}));
 }
 
 class ValidateCli : public ::testing::Test {
@@ -383,7 +438,9 @@ TEST_F(ValidateCli, UnknownStudyExitsWith2AndListsTheStudies) {
   const auto [code, output] = gannet("validate speed nosuchstudy --out v");
   EXPECT_EQ(code, 2) << output;
   EXPECT_NE(output.find("unknown study 'nosuchstudy'"), std::string::npos) << output;
-  EXPECT_NE(output.find("speed, similarity, convergence, profile, birds, gate"), std::string::npos);
+  EXPECT_NE(
+      output.find("speed, similarity, convergence, profile, birds, symmetry, dam_break, gate"),
+      std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "v"));  // nothing is run or written
 }
 
@@ -434,12 +491,14 @@ TEST(ValidateEndToEnd, FailedAndCrashedRunsAreFailsInTheReport) {
         << md;
     EXPECT_NE(md.find("see runs/bird_plate_hemi/run.log | exit 0 | **FAIL** |"), std::string::npos)
         << md;
-    EXPECT_NE(md.find("not measured: run jet_u10_L20 failed"), std::string::npos) << md;
-    // The profile is checked on the free-slip jet; the case's no-slip jet is reported only.
-    EXPECT_NE(md.find("free slip | exact steady planar jet (planar_jet_pressure_profile.csv) | "
-                      "not measured: run jet_u10_L20_free_slip failed"),
-              std::string::npos)
-        << md;
+    // The profile is checked on the long jet, with free slip and with no slip.
+    for (const char* wall : {"free slip", "no slip"})
+      EXPECT_NE(
+          md.find(fmt::format("{} | exact steady planar jet (planar_jet_pressure_profile.csv) | "
+                              "not measured: run long_jet_u10_L20{} failed",
+                              wall, std::string(wall) == "free slip" ? "_free_slip" : "")),
+          std::string::npos)
+          << md;
     EXPECT_TRUE(fs::exists(dir / name / "profile_no_slip.csv"));
     EXPECT_NE(md.find("**skipped**: no python3 with matplotlib"), std::string::npos) << md;
     EXPECT_EQ(md.find("| PASS |"), std::string::npos) << md;
@@ -448,7 +507,7 @@ TEST(ValidateEndToEnd, FailedAndCrashedRunsAreFailsInTheReport) {
     EXPECT_NE(md.find("| gate | peak horizontal tip displacement |"), std::string::npos) << md;
     EXPECT_NE(md.find("not measured: run gate_dam_break failed"), std::string::npos) << md;
     EXPECT_TRUE(fs::exists(dir / name / "gate.csv"));  // the reference series at least
-    EXPECT_TRUE(fs::exists(dir / name / "runs" / "jet_u10_L20" / "run.log"));
+    EXPECT_TRUE(fs::exists(dir / name / "runs" / "long_jet_u10_L20" / "run.log"));
   }
   ::unsetenv("GANNET_PYTHON");
   fs::remove_all(dir);

@@ -6,7 +6,7 @@ add_library(gannet_validation STATIC ${GANNET_VALIDATION_SOURCES})
 target_include_directories(gannet_validation PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(gannet_validation PUBLIC gannet_cases PRIVATE gannet_warnings)
 
-# The jet, bird and gate cases it runs and the planar-jet and gate-tip references it compares
+# The cases it runs and the planar-jet, gate-tip and dam-break references it compares
 # with are compiled in, like the default case, so that it runs from any folder. Its plot scripts
 # stay in the source tree (validation/plots/; GANNET_PLOTS_DIR overrides at run time). The git
 # commit for its report is common/version.hpp's.
@@ -14,6 +14,10 @@ set(GANNET_VALIDATE_INPUTS ${PROJECT_SOURCE_DIR}/cases/jet_plate.toml
   ${PROJECT_SOURCE_DIR}/cases/bird_plate_hemi.toml
   ${PROJECT_SOURCE_DIR}/cases/bird_plate_flat.toml
   ${PROJECT_SOURCE_DIR}/cases/gate_dam_break.toml
+  ${PROJECT_SOURCE_DIR}/cases/bird_leading_edge.toml
+  ${PROJECT_SOURCE_DIR}/cases/bird_leading_edge_offset.toml
+  ${PROJECT_SOURCE_DIR}/cases/dam_break.toml
+  ${PROJECT_SOURCE_DIR}/tests/data/martin_moyce1952_dam_break.csv
   ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv
   ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GANNET_VALIDATE_INPUTS})
@@ -21,6 +25,10 @@ file(READ ${PROJECT_SOURCE_DIR}/cases/jet_plate.toml GANNET_VALIDATE_JET_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/cases/bird_plate_hemi.toml GANNET_VALIDATE_HEMI_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/cases/bird_plate_flat.toml GANNET_VALIDATE_FLAT_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/cases/gate_dam_break.toml GANNET_VALIDATE_GATE_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/cases/bird_leading_edge.toml GANNET_VALIDATE_EDGE_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/cases/bird_leading_edge_offset.toml GANNET_VALIDATE_EDGE_OFFSET_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/cases/dam_break.toml GANNET_VALIDATE_DAM_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/tests/data/martin_moyce1952_dam_break.csv GANNET_VALIDATE_DAM_REFERENCE_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv GANNET_VALIDATE_PROFILE_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv GANNET_VALIDATE_GATE_TIP_TEXT)
 set(GANNET_VALIDATE_PLOTS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/plots)

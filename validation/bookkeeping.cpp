@@ -1,11 +1,15 @@
 // The bookkeeping of `gannet validate`, on every run of the plan: it completes, its area holds,
-// its momentum balances (studies.hpp).
+// its momentum balances, a plate takes no lateral impulse, and a retried step's pressure is as
+// smooth as the nominal steps' (studies.hpp).
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "validation/format.hpp"
 #include "validation/metrics.hpp"
@@ -17,7 +21,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kPlateName = "plate";  ///< the rigid plate whose force makes the impulse
+/// The target whose force makes the impulse: the plate, or the leading edge.
+std::string loaded_target(const Table& h) {
+  for (const char* name : {"plate", "edge"})
+    if (h.has(std::string(name) + ".fx")) return name;
+  throw std::runtime_error("no plate.fx or edge.fx column in history.csv");
+}
+
+/// Sum of F_n . d dt_n over the rows, N s/m: each row's force is the implicit Euler reaction
+/// over its own step.
+double impulse_along(const Table& h, const std::string& target, Vec2 d) {
+  const auto& fx = h.column(target + ".fx");
+  const auto& fy = h.column(target + ".fy");
+  std::vector<double> along(fx.size());
+  for (std::size_t k = 0; k < fx.size(); ++k) along[k] = fx[k] * d.x + fy[k] * d.y;
+  return step_integral(h.column("t"), along);
+}
 
 }  // namespace
 
@@ -60,7 +79,10 @@ void Studies::bookkeeping() {
             (left > 1e-9 ? fmt::format("; {:.2f}% of the fluid left the domain box", 100 * left)
                          : ""),
         fmt::format("within {:g}%", 100 * kAreaTolerance), std::abs(drift) <= kAreaTolerance));
-    if (r.u0 > 0.0) momentum(r);  // the gate's water starts at rest: no momentum to balance
+    // The gate's and the dam break's water start at rest: no momentum to balance.
+    if (r.u0 > 0.0) momentum(r);
+    if (r.u0 > 0.0 && h.has("plate.fx")) lateral(r);
+    if (r.u0 > 0.0 && h.has(r.center)) retried_steps(r);
   }
   write("bookkeeping.csv", csv);
   res_.plots.push_back(
@@ -75,37 +97,105 @@ void Studies::bookkeeping() {
        "bookkeeping.py"});
 }
 
-/// The plate's impulse along the body's motion against its momentum rho A(0) u0, and the
-/// balance with what the fluid still carries at the end (fragments.csv, last frame).
+/// The target's impulse along the body's motion against its momentum rho A(0) u0, and the
+/// balance with what the fluid still carries at the end.
 void Studies::momentum(const Run& r) {
   const Table& h = *r.history;
-  const std::string fx = std::string(kPlateName) + ".fx", fy = std::string(kPlateName) + ".fy";
   const std::string ref_text = "ρ A(0) u0";
-  const std::string balance_name = fmt::format("momentum balance, {}", r.name);
+  const std::string what = fmt::format("{}, {}", r.name, r.wall_condition);
+  const std::string balance_name = fmt::format("momentum balance, {}", what);
   const std::string balance_tol = fmt::format("within {:g}%", 100 * kMomentumTolerance);
   try {
     const auto& t = h.column("t");
-    std::vector<double> along(t.size());
-    for (std::size_t k = 0; k < t.size(); ++k)
-      along[k] = h.column(fx)[k] * r.direction.x + h.column(fy)[k] * r.direction.y;
+    const std::string target = loaded_target(h);
     const double p0 = r.rho * h.column("area")[0] * r.u0;  // N s/m
-    const double impulse = step_integral(t, along);
+    const double impulse = impulse_along(h, target, r.direction);
     res_.checks.push_back(reported("bookkeeping",
-                                   fmt::format("plate impulse / momentum, {}", r.name),
+                                   fmt::format("{} impulse / momentum, {}", target, what),
                                    fmt::format("{} = {:.4g} N s/m", ref_text, p0),
                                    fmt::format("{:.4f} (to t − t0 = {:.3g} T)", impulse / p0,
                                                (t.back() - r.t0.value_or(0.0)) / r.duration())));
-    // The fluid's momentum along the motion at the end, N s/m, with the solver's lumped masses.
+    // The fluid's momentum along the motion at the end, N s/m: the particles' carried masses.
     const double left = h.column("momentum_x").back() * r.direction.x +
                         h.column("momentum_y").back() * r.direction.y;
     const double balance = (impulse + left) / p0;
-    res_.checks.push_back(checked("bookkeeping", balance_name, ref_text,
-                                  fmt::format("{} (impulse {:.4f} + fluid's at the end {:.4f})",
-                                              ratio_text(balance), impulse / p0, left / p0),
-                                  balance_tol, std::abs(balance - 1.0) <= kMomentumTolerance));
+    const std::string value = fmt::format("{} (impulse {:.4f} + fluid's at the end {:.4f})",
+                                          ratio_text(balance), impulse / p0, left / p0);
+    // On the leading edge the fluid runs down the flanks at the end, along the motion, and the
+    // sliding wall nodes' share of it (their lumped mass, which no particle carries) is not in
+    // the fluid's momentum: reported (docs/validation.md, "Momentum on a curved wall").
+    if (target == "edge" && r.wall_condition != "no_slip_nodal")
+      res_.checks.push_back(reported("bookkeeping", balance_name, ref_text, value));
+    else
+      res_.checks.push_back(checked("bookkeeping", balance_name, ref_text, value, balance_tol,
+                                    std::abs(balance - 1.0) <= kMomentumTolerance));
   } catch (const std::exception& e) {
     res_.checks.push_back(
         not_measured("bookkeeping", balance_name, ref_text, e.what(), balance_tol));
+  }
+}
+
+/// A symmetric impact on the plate: its impulse across the motion against the one along it.
+void Studies::lateral(const Run& r) {
+  const std::string name = fmt::format("lateral impulse, {}, {}", r.name, r.wall_condition);
+  const std::string ref = "0 (a symmetric impact); of the normal impulse";
+  const std::string tol = fmt::format("under {:g}%", 100 * kLateralTolerance);
+  try {
+    const Table& h = *r.history;
+    const double normal = impulse_along(h, "plate", r.direction);
+    const double across = impulse_along(h, "plate", {-r.direction.y, r.direction.x});
+    const double share = std::abs(across) / std::abs(normal);
+    res_.checks.push_back(checked("symmetry", name, ref,
+                                  fmt::format("{:.4f}% ({:+.4g} N s/m across, {:.4g} N s/m along)",
+                                              100 * share, across, normal),
+                                  tol, share < kLateralTolerance));
+  } catch (const std::exception& e) {
+    res_.checks.push_back(not_measured("symmetry", name, ref, e.what(), tol));
+  }
+}
+
+/// The impact pressure in the steps shorter than the case's dt (retried, or regrowing after a
+/// retry) against the nominal steps: the jump of a row from the mean of its two neighbours,
+/// after the impact peak (its first kImpactSkip T).
+void Studies::retried_steps(const Run& r) {
+  const std::string name = fmt::format("pressure in retried steps, {}", r.name);
+  const std::string ref = "the largest jump of the nominal steps";
+  const std::string tol = fmt::format("no jump over {:g} P_s beyond theirs", kRetryJumpTolerance);
+  if (!usable(r)) {
+    res_.checks.push_back(not_measured("bookkeeping", name, ref, r.problem, tol));
+    return;
+  }
+  try {
+    const Table& h = *r.history;
+    const auto& t = h.column("t");
+    const auto& dt = h.column("dt");
+    const auto& p = h.column(r.center);
+    const auto& retries = h.column("retries");
+    const double nominal = r.def.time.dt.value(), from = *r.t0 + kImpactSkip * r.duration();
+    double short_jump = 0.0, nominal_jump = 0.0, at = 0.0;
+    long short_steps = 0;
+    for (std::size_t k = 1; k + 1 < t.size(); ++k) {
+      if (t[k] < from) continue;
+      const double jump = std::abs(p[k] - 0.5 * (p[k - 1] + p[k + 1])) / r.p_ref();
+      if (retries[k] > 0.0 || dt[k] < 0.99 * nominal) {
+        ++short_steps;
+        if (jump > short_jump) short_jump = jump, at = t[k];
+      } else {
+        nominal_jump = std::max(nominal_jump, jump);
+      }
+    }
+    const std::string value =
+        short_steps == 0
+            ? fmt::format(
+                  "no short step after the impact peak (nominal steps' largest jump "
+                  "{:.3f} P_s)",
+                  nominal_jump)
+            : fmt::format("{:.3f} P_s at t = {:.4g} ms ({} short steps); nominal steps {:.3f} P_s",
+                          short_jump, 1e3 * at, short_steps, nominal_jump);
+    res_.checks.push_back(checked("bookkeeping", name, ref, value, tol,
+                                  short_jump <= std::max(kRetryJumpTolerance, nominal_jump)));
+  } catch (const std::exception& e) {
+    res_.checks.push_back(not_measured("bookkeeping", name, ref, e.what(), tol));
   }
 }
 

@@ -18,36 +18,56 @@ namespace gannet::validation {
 
 namespace fs = std::filesystem;
 
-void Studies::speed(const std::vector<std::size_t>& runs) {
+void Studies::speed(const std::vector<std::size_t>& standard,
+                    const std::vector<std::size_t>& long_jets) {
   std::string csv = fmt::format(
-      "# gannet validate: the jet's centre pressure against its speed, h = L/{}, dt = h/(3 u0)\n"
+      "# gannet validate: the jet's centre pressure against its speed, h = L/{}, dt = h/(3 u0);\n"
+      "# jet H = 5 L (the case's: p_S checked) and H = 10 L (long: the plateau checked)\n"
       "# plateau_tolerance = {}\n# p_S_tolerance = {}\n"
-      "u0_m_s,p_ref_Pa,plateau_Pa,p_S_Pa,plateau_ratio,p_S_ratio\n",
+      "jet,u0_m_s,p_ref_Pa,plateau_Pa,p_S_Pa,plateau_ratio,p_S_ratio\n",
       kSpacing, kPlateauTolerance, kStagnationTolerance);
-  for (std::size_t i : runs) {
-    const Run& r = plan_.runs[i];
-    const std::string ref = fmt::format("½ ρ u0² = {}", pressure(r.p_ref()));
-    const std::string plateau_name = fmt::format("plateau, {}", speed_text(r.u0));
-    const std::string ps_name = fmt::format("p_S, {}", speed_text(r.u0));
-    const std::string plateau_tol = fmt::format("within {:g}%", 100 * kPlateauTolerance);
-    const std::string ps_tol = fmt::format("within {:g}%", 100 * kStagnationTolerance);
-    if (!usable(r)) {
-      res_.checks.push_back(not_measured("speed", plateau_name, ref, r.problem, plateau_tol));
-      res_.checks.push_back(not_measured("speed", ps_name, ref, r.problem, ps_tol));
-      continue;
-    }
-    try {
-      const double plateau = mean_ratio(r, kPlateauFrom, kPlateauTo);
-      const double ps = mean_ratio(r, 0.0, 1.0);
-      res_.checks.push_back(checked("speed", plateau_name, ref, ratio_text(plateau) + " × ½ ρ u0²",
-                                    plateau_tol, std::abs(plateau - 1.0) <= kPlateauTolerance));
-      res_.checks.push_back(checked("speed", ps_name, ref, ratio_text(ps) + " × ½ ρ u0²", ps_tol,
-                                    std::abs(ps - 1.0) <= kStagnationTolerance));
-      csv += fmt::format("{},{},{},{},{},{}\n", r.u0, r.p_ref(), plateau * r.p_ref(),
-                         ps * r.p_ref(), plateau, ps);
-    } catch (const std::exception& e) {
-      res_.checks.push_back(not_measured("speed", plateau_name, ref, e.what(), plateau_tol));
-      res_.checks.push_back(not_measured("speed", ps_name, ref, e.what(), ps_tol));
+  struct Family {
+    const std::vector<std::size_t>& runs;
+    const char* jet;    // the csv's label
+    const char* label;  // the checks'
+    bool plateau;       // which of the two it checks; the other is reported
+  };
+  for (const Family& f : {Family{standard, "standard", "jet H = 5 L", false},
+                          Family{long_jets, "long", "long jet H = 10 L", true}}) {
+    for (std::size_t i : f.runs) {
+      const Run& r = plan_.runs[i];
+      const std::string ref = fmt::format("½ ρ u0² = {}", pressure(r.p_ref()));
+      const std::string plateau_name = fmt::format("plateau, {}, {}", f.label, speed_text(r.u0));
+      const std::string ps_name = fmt::format("p_S, {}, {}", f.label, speed_text(r.u0));
+      const std::string plateau_tol = fmt::format("within {:g}%", 100 * kPlateauTolerance);
+      const std::string ps_tol = fmt::format("within {:g}%", 100 * kStagnationTolerance);
+      const auto missing = [&](const std::string& why) {
+        res_.checks.push_back(f.plateau
+                                  ? not_measured("speed", plateau_name, ref, why, plateau_tol)
+                                  : reported("speed", plateau_name, ref, "not measured: " + why));
+        res_.checks.push_back(!f.plateau ? not_measured("speed", ps_name, ref, why, ps_tol)
+                                         : reported("speed", ps_name, ref, "not measured: " + why));
+      };
+      if (!usable(r)) {
+        missing(r.problem);
+        continue;
+      }
+      try {
+        const double plateau = mean_ratio(r, kPlateauFrom, kPlateauTo);
+        const double ps = mean_ratio(r, 0.0, 1.0);
+        const std::string pv = ratio_text(plateau) + " × ½ ρ u0²";
+        const std::string sv = ratio_text(ps) + " × ½ ρ u0²";
+        res_.checks.push_back(f.plateau ? checked("speed", plateau_name, ref, pv, plateau_tol,
+                                                  std::abs(plateau - 1.0) <= kPlateauTolerance)
+                                        : reported("speed", plateau_name, ref, pv));
+        res_.checks.push_back(!f.plateau ? checked("speed", ps_name, ref, sv, ps_tol,
+                                                   std::abs(ps - 1.0) <= kStagnationTolerance)
+                                         : reported("speed", ps_name, ref, sv));
+        csv += fmt::format("{},{},{},{},{},{},{}\n", f.jet, r.u0, r.p_ref(), plateau * r.p_ref(),
+                           ps * r.p_ref(), plateau, ps);
+      } catch (const std::exception& e) {
+        missing(e.what());
+      }
     }
   }
   write("speed.csv", csv);
@@ -55,8 +75,9 @@ void Studies::speed(const std::vector<std::size_t>& runs) {
       {{"speed",
         "speed.png",
         {"speed.csv"},
-        fmt::format("The jet's plateau and p_S over ½ ρ u0² against u0 (h = L/{}, dt = h/(3 u0)), "
-                    "with the ±{:g}% and ±{:g}% bands.",
+        fmt::format("The jet's centre pressure over ½ ρ u0² against u0 (h = L/{}, dt = h/(3 u0)): "
+                    "the plateau of the long jet (H = 10 L, ±{:g}% band) and p_S of the case's "
+                    "jet (H = 5 L, ±{:g}% band), each with the other measure of the same runs.",
                     kSpacing, 100 * kPlateauTolerance, 100 * kStagnationTolerance),
         {}},
        "speed.py"});
@@ -64,7 +85,7 @@ void Studies::speed(const std::vector<std::size_t>& runs) {
 
 void Studies::similarity(const std::vector<std::size_t>& runs) {
   std::string csv = fmt::format(
-      "# gannet validate: p_center/(rho u0^2) against (t - t0) u0/H, every speed\n"
+      "# gannet validate: p_center/(rho u0^2) against (t - t0) u0/H, every speed, long jet\n"
       "# plateau_from = {}\n# plateau_to = {}\nu0_m_s,t_u0_over_H,p_over_rho_u0sq\n",
       kPlateauFrom, kPlateauTo);
   double lo = 0, hi = 0, u_lo = 0, u_hi = 0;
@@ -78,7 +99,7 @@ void Studies::similarity(const std::vector<std::size_t>& runs) {
     }
     const Table& h = *r.history;
     const auto& t = h.column("t");
-    const auto& p = h.column(kCenterColumn);
+    const auto& p = h.column(r.center);
     const double T = r.duration();
     for (std::size_t k = 0; k < t.size(); ++k) {
       const double tau = (t[k] - *r.t0) / T;
@@ -110,8 +131,8 @@ void Studies::similarity(const std::vector<std::size_t>& runs) {
       {{"similarity",
         "similarity.png",
         {"similarity.csv"},
-        "The centre pressure over ρ u0² against (t − t0) u0/H for every speed: one curve if the "
-        "flow is self-similar. The shaded band is the plateau window.",
+        "The long jet's (H = 10 L) centre pressure over ρ u0² against (t − t0) u0/H for every "
+        "speed: one curve if the flow is self-similar. The shaded band is the plateau window.",
         {}},
        "similarity.py"});
 }
@@ -236,16 +257,14 @@ Studies::WallProfile Studies::wall_profile(const Run& r, std::string header) con
   return w;
 }
 
-/// The wall pressure at T/2 against the exact steady planar jet. That jet is inviscid and
-/// slides along the plate, so the run compared with it is the jet with free slip (`slip`).
-/// The case's own no-slip run is reported beside it: at Re = 2e5 its boundary layer is far
-/// thinner than h, and no slip puts it in the first triangles, whose spurious divergence makes
-/// node-to-node wall-pressure noise of order rho u0 h/dt that does not fall with h
+/// The long jet's wall pressure at T/2 against the exact steady planar jet. That jet is inviscid
+/// and slides along the plate: the free-slip jet (`slip`) is held closest to it, the case's
+/// no-slip jet (`no_slip`, its boundary layer modelled below the mesh) within a wider band
 /// (docs/validation.md).
 void Studies::profile(std::size_t slip, std::size_t no_slip) {
   const std::string name = fmt::format("pressure profile at T/2, |x| < {:g} L", kProfileRange);
   const std::string ref = "exact steady planar jet (planar_jet_pressure_profile.csv)";
-  const std::string tol = fmt::format("max |Δp| within {:g} p0", kProfileTolerance);
+  const auto tol = [](double t) { return fmt::format("max |Δp| within {:g} p0", t); };
   const Table reference = parse_table(kPlanarJetReferenceText, "planar_jet_pressure_profile.csv");
   const auto& xr = reference.column("x_over_b");
   const auto& pr = reference.column("p_over_p0");
@@ -259,9 +278,9 @@ void Studies::profile(std::size_t slip, std::size_t no_slip) {
       {{"profile",
         "profile.png",
         {"profile.csv", "profile_reference.csv", "profile_no_slip.csv"},
-        fmt::format("The pressure along the plate over ½ ρ u0² against x/L at t0 + T/2 ({}, "
-                    "h = L/{}), with free slip (checked) and with the case's no slip "
-                    "(reported), over the exact steady planar jet.",
+        fmt::format("The pressure along the plate over ½ ρ u0² against x/L at t0 + T/2 of the "
+                    "long jet (H = 10 L, {}, h = L/{}), with free slip and with no slip, over "
+                    "the exact steady planar jet.",
                     speed_text(plan_.runs[slip].u0), kSpacing),
         {}},
        "profile.py"});
@@ -269,20 +288,20 @@ void Studies::profile(std::size_t slip, std::size_t no_slip) {
     std::size_t run;
     const char* file;
     const char* wall;
-    bool check;
+    double tolerance;  // of p0
   };
-  for (const Jet& series : {Jet{slip, "profile.csv", "free slip", true},
-                            Jet{no_slip, "profile_no_slip.csv", "no slip", false}}) {
+  for (const Jet& series :
+       {Jet{slip, "profile.csv", "free slip", kProfileTolerance},
+        Jet{no_slip, "profile_no_slip.csv", "no slip", kNoSlipProfileTolerance}}) {
     const Run& r = plan_.runs[series.run];
     const std::string label = fmt::format("{}, {}", name, series.wall);
     std::string header =
         fmt::format("# gannet validate: the pressure along the plate at t0 + T/2, {}, {}\n",
                     speed_text(r.u0), series.wall);
-    header += fmt::format("# x_range = {}\n# tolerance = {}\n", kProfileRange, kProfileTolerance);
+    header += fmt::format("# x_range = {}\n# tolerance = {}\n", kProfileRange, series.tolerance);
     auto missing = [&](const std::string& why) {
       write(series.file, header + "x_over_L,p_over_p0\n");
-      res_.checks.push_back(series.check ? not_measured("profile", label, ref, why, tol)
-                                         : reported("profile", label, ref, "not measured: " + why));
+      res_.checks.push_back(not_measured("profile", label, ref, why, tol(series.tolerance)));
     };
     if (!usable(r)) {
       missing(r.problem);
@@ -296,9 +315,8 @@ void Studies::profile(std::size_t slip, std::size_t no_slip) {
       const std::string value = fmt::format(
           "{:.4f} p0 at x = {:+.3f} L ({} nodes; profile at t − t0 = {:.4g} ms, T/2 = {:.4g} ms)",
           d->value, d->at, d->samples, 1e3 * (w.t - *r.t0), 0.5e3 * r.duration());
-      res_.checks.push_back(
-          series.check ? checked("profile", label, ref, value, tol, d->value <= kProfileTolerance)
-                       : reported("profile", label, ref, value));
+      res_.checks.push_back(checked("profile", label, ref, value, tol(series.tolerance),
+                                    d->value <= series.tolerance));
     } catch (const std::exception& e) {
       missing(e.what());
     }

@@ -84,14 +84,15 @@ std::optional<ProfileDifference> max_profile_difference(std::span<const double> 
   return best;
 }
 
-std::map<std::string, Series> parse_series(const std::string& text, const std::string& source) {
+std::map<std::string, Series> parse_series(const std::string& text, const std::string& source,
+                                           bool from_zero, const std::string& time) {
   std::map<std::string, Series> series;
   bool header = false;
   postproc::for_each_csv_row(text, source, [&](int number, const std::vector<std::string>& fields) {
     if (!header) {
-      if (fields != std::vector<std::string>{"series", "t", "value"})
-        throw std::runtime_error(fmt::format("{}:{}: the header is '{}', not 'series,t,value'",
-                                             source, number, fmt::join(fields, ",")));
+      if (fields != std::vector<std::string>{"series", time, "value"})
+        throw std::runtime_error(fmt::format("{}:{}: the header is '{}', not 'series,{},value'",
+                                             source, number, fmt::join(fields, ","), time));
       header = true;
       return;
     }
@@ -102,7 +103,8 @@ std::map<std::string, Series> parse_series(const std::string& text, const std::s
     s.t.push_back(postproc::parse_csv_number(fields[1], source, number, "t"));
     s.value.push_back(postproc::parse_csv_number(fields[2], source, number, "value"));
   });
-  for (auto& [name, s] : series) s.value = offset_from_first(s.value);
+  if (from_zero)
+    for (auto& [name, s] : series) s.value = offset_from_first(s.value);
   return series;
 }
 
@@ -129,6 +131,51 @@ std::optional<SampledRms> rms_at_samples(std::span<const double> t, std::span<co
   }
   if (n == 0) return std::nullopt;
   return SampledRms{std::sqrt(sum / static_cast<double>(n)), n};
+}
+
+std::optional<SampledRms> mean_abs_at_samples(std::span<const double> t, std::span<const double> y,
+                                              std::span<const double> t_ref,
+                                              std::span<const double> y_ref, double from,
+                                              double to) {
+  if (t.empty()) return std::nullopt;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < t_ref.size() && i < y_ref.size(); ++i) {
+    if (!(t_ref[i] >= std::max(from, t.front()) && t_ref[i] <= std::min(to, t.back()))) continue;
+    sum += std::abs(interpolate(t, y, t_ref[i]) - y_ref[i]);
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  return SampledRms{sum / static_cast<double>(n), n};
+}
+
+double Split::smaller_share() const {
+  return total > 0.0 ? std::min(left_area, right_area) / total : 0.0;
+}
+
+Split split_of(std::span<const double> area, std::span<const double> cx,
+               std::span<const double> cy) {
+  Split s;
+  std::size_t first = area.size(), second = area.size();  // the two largest
+  for (std::size_t k = 0; k < area.size(); ++k) {
+    s.total += area[k];
+    if (first == area.size() || area[k] > area[first])
+      second = first, first = k;
+    else if (second == area.size() || area[k] > area[second])
+      second = k;
+  }
+  for (std::size_t k = 0; k < area.size(); ++k)
+    if (k != first && k != second) ++s.spray_count, s.spray_area += area[k];
+  if (second == area.size()) {
+    if (first != area.size())
+      s.left_area = area[first], s.left_cx = cx[first], s.left_cy = cy[first];
+    return s;
+  }
+  const std::size_t l = cx[first] <= cx[second] ? first : second;
+  const std::size_t r = l == first ? second : first;
+  s.left_area = area[l], s.left_cx = cx[l], s.left_cy = cy[l];
+  s.right_area = area[r], s.right_cx = cx[r], s.right_cy = cy[r];
+  return s;
 }
 
 }  // namespace gannet::validation

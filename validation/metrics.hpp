@@ -72,10 +72,11 @@ struct Series {
 };
 
 /// Parses a reference of named series (tests/data/antoci2007_gate_tip.csv): lines starting with
-/// '#' and blank lines skipped, the header `series,t,value`, then rows `name,t,value`. Each
-/// series' first value (in file order) is subtracted from all of its values, so that every
-/// series starts at 0. Throws std::runtime_error naming `source` and the line.
-std::map<std::string, Series> parse_series(const std::string& text, const std::string& source);
+/// '#' and blank lines skipped, the header `series,<time>,value`, then rows `name,t,value`. With
+/// `from_zero`, each series' first value (in file order) is subtracted from all of its values,
+/// so that every series starts at 0. Throws std::runtime_error naming `source` and the line.
+std::map<std::string, Series> parse_series(const std::string& text, const std::string& source,
+                                           bool from_zero = true, const std::string& time = "t");
 
 /// y less its first value; empty for empty y.
 std::vector<double> offset_from_first(std::span<const double> y);
@@ -92,5 +93,28 @@ struct SampledRms {
 std::optional<SampledRms> rms_at_samples(std::span<const double> t, std::span<const double> y,
                                          std::span<const double> t_ref,
                                          std::span<const double> y_ref);
+
+/// The mean of |y(t_ref[i]) - y_ref[i]| over the reference samples with t_ref[i] in [from, to]
+/// and inside [t.front(), t.back()], y interpolated linearly; nullopt when none is.
+std::optional<SampledRms> mean_abs_at_samples(std::span<const double> t, std::span<const double> y,
+                                              std::span<const double> t_ref,
+                                              std::span<const double> y_ref, double from,
+                                              double to);
+
+/// One frame of fragments.csv as two halves and spray: the two largest fragments by area (the
+/// halves, `left` the one whose centroid has the smaller x) and every other (the spray).
+struct Split {
+  double total = 0.0;                        ///< the frame's fluid area, m^2
+  double left_area = 0.0, right_area = 0.0;  ///< m^2 (0 for a missing half)
+  double left_cx = 0.0, left_cy = 0.0, right_cx = 0.0, right_cy = 0.0;  ///< centroids, m
+  std::size_t spray_count = 0;
+  double spray_area = 0.0;  ///< m^2
+  /// The smaller half's share of the total (0 with fewer than two fragments).
+  double smaller_share() const;
+};
+
+/// The split of the fragments (area, cx, cy, one entry per fragment) of one frame.
+Split split_of(std::span<const double> area, std::span<const double> cx,
+               std::span<const double> cy);
 
 }  // namespace gannet::validation

@@ -22,7 +22,8 @@ using cases::CaseDef;
 using cases::TargetDef;
 
 const std::vector<std::string>& case_names() {
-  static const std::vector<std::string> names{kJetCase, kHemiCase, kFlatCase, kGateCase};
+  static const std::vector<std::string> names{kJetCase,  kHemiCase,       kFlatCase, kGateCase,
+                                              kEdgeCase, kEdgeOffsetCase, kDamCase};
   return names;
 }
 
@@ -30,6 +31,9 @@ const char* case_text(const std::string& name) {
   if (name == kJetCase) return kJetCaseText;
   if (name == kHemiCase) return kBirdHemiCaseText;
   if (name == kGateCase) return kGateCaseText;
+  if (name == kEdgeCase) return kEdgeCaseText;
+  if (name == kEdgeOffsetCase) return kEdgeOffsetCaseText;
+  if (name == kDamCase) return kDamCaseText;
   return kBirdFlatCaseText;
 }
 
@@ -49,6 +53,18 @@ std::size_t Plan::add(const std::string& name, const std::string& case_name,
   run.extent = cases::body_extent(body, run.direction);
   run.width = cases::body_extent(body, {-run.direction.y, run.direction.x});
   run.rho = run.def.fluid.density;
+  run.center = case_name == kEdgeCase || case_name == kEdgeOffsetCase ? kApexColumn : kCenterColumn;
+  switch (run.def.fluid.wall_condition) {
+    case fluid::WallCondition::free_slip:
+      run.wall_condition = "free_slip";
+      break;
+    case fluid::WallCondition::no_slip_nodal:
+      run.wall_condition = "no_slip_nodal";
+      break;
+    case fluid::WallCondition::no_slip:
+      run.wall_condition = "no_slip";
+      break;
+  }
   const double h = run.def.fluid.spacing;
   const double steps = run.def.time.end.value() / run.def.time.dt.value();
   // bench/RESULTS.md: the cost of a step grows as N^1.22 with N particles.
@@ -82,26 +98,29 @@ double gap_of(const CaseDef& def) {
 
 }  // namespace
 
-std::size_t add_jet(Plan& plan, double u0, int l_over_h, std::optional<double> dt,
-                    std::optional<std::string> wall_condition) {
+std::size_t add_jet(Plan& plan, const JetSpec& spec) {
+  const double u0 = spec.u0;
   const CaseDef base = plan.resolve(kJetCase, {});
   const BodyDef& jet = base.bodies.front();
   const double L = jet.size.x, h0 = base.fluid.spacing;
-  const double h = L / l_over_h;
+  const double h = L / spec.l_over_h;
+  const double H = spec.long_jet ? kLongJetHeight : jet.size.y;
   std::vector<std::string> o{fmt::format("body.{}.velocity=[0,{}]", jet.name, num(-u0))};
-  if (std::abs(h - h0) > 1e-9 * h0) {
-    // The case's jet starts one spacing above the plate: keep that at the new spacing.
-    o.push_back(fmt::format("fluid.spacing={}", num(h)));
-    o.push_back(fmt::format("body.{}.center=[{},{}]", jet.name, num(jet.center.x),
-                            num(jet.center.y - h0 + h)));
-  }
-  if (dt) o.push_back(fmt::format("time.dt={}", num(*dt)));
-  if (wall_condition) o.push_back(fmt::format("fluid.wall_condition=\"{}\"", *wall_condition));
+  if (std::abs(h - h0) > 1e-9 * h0) o.push_back(fmt::format("fluid.spacing={}", num(h)));
+  if (spec.long_jet) o.push_back(fmt::format("body.{}.size=[{},{}]", jet.name, num(L), num(H)));
+  // The case's jet starts one spacing above the plate: keep that at every spacing and height.
+  const double bottom = jet.center.y - 0.5 * jet.size.y - h0 + h;
+  if (std::abs(h - h0) > 1e-9 * h0 || spec.long_jet)
+    o.push_back(
+        fmt::format("body.{}.center=[{},{}]", jet.name, num(jet.center.x), num(bottom + 0.5 * H)));
+  if (spec.dt) o.push_back(fmt::format("time.dt={}", num(*spec.dt)));
+  if (spec.wall_condition)
+    o.push_back(fmt::format("fluid.wall_condition=\"{}\"", *spec.wall_condition));
   o.push_back("output.vtk_interval=0");
 
   const CaseDef def = plan.resolve(kJetCase, o);
   const double step = def.time.dt.value();
-  const double t_half = gap_of(def) / u0 + 0.5 * jet.size.y / u0;
+  const double t_half = gap_of(def) / u0 + 0.5 * H / u0;
   std::vector<double> times;
   for (int k = -3; k <= 1; ++k)
     if (t_half + k * step > 0.0) times.push_back(t_half + k * step);
@@ -109,16 +128,40 @@ std::size_t add_jet(Plan& plan, double u0, int l_over_h, std::optional<double> d
   for (double t : times) append(list, ",", num(t));
   o.push_back(fmt::format("probe.{}.times=[{}]", kWallProbe, list));
 
-  std::string name = fmt::format("jet_u{:g}_L{}", u0, l_over_h);
-  if (dt) name += fmt::format("_dt{:.4g}us", *dt * 1e6);
-  if (wall_condition) name += "_" + *wall_condition;
+  std::string name =
+      fmt::format("{}_u{:g}_L{}", spec.long_jet ? "long_jet" : "jet", u0, spec.l_over_h);
+  if (spec.dt) name += fmt::format("_dt{:.4g}us", *spec.dt * 1e6);
+  if (spec.wall_condition) name += "_" + *spec.wall_condition;
   const std::size_t i = plan.add(name, kJetCase, o);
   if (plan.runs[i].profile_times.empty()) plan.runs[i].profile_times = times;
   return i;
 }
 
-std::size_t add_case(Plan& plan, const std::string& case_name) {
-  return plan.add(case_name, case_name, {"output.vtk_interval=0"});
+std::size_t add_case(Plan& plan, const std::string& case_name,
+                     const std::vector<std::string>& overrides, const std::string& suffix) {
+  std::vector<std::string> o;
+  if (std::none_of(overrides.begin(), overrides.end(),
+                   [](const std::string& s) { return s.rfind("output.vtk_interval=", 0) == 0; }))
+    o.push_back("output.vtk_interval=0");
+  o.insert(o.end(), overrides.begin(), overrides.end());
+  return plan.add(case_name + suffix, case_name, o);
+}
+
+std::vector<std::string> mirror_overrides(const CaseDef& def) {
+  const auto mirrored = [](Vec2 v) {
+    return fmt::format("[{},{}]", v.x == 0.0 ? "0" : num(-v.x), num(v.y));
+  };
+  std::vector<std::string> o;
+  for (const BodyDef& b : def.bodies) {
+    if (b.shape == "rectangle") {
+      o.push_back(fmt::format("body.{}.center={}", b.name, mirrored(b.center)));
+    } else {
+      o.push_back(fmt::format("body.{}.tip={}", b.name, mirrored(b.tip)));
+      o.push_back(fmt::format("body.{}.direction={}", b.name, mirrored(b.direction)));
+    }
+    o.push_back(fmt::format("body.{}.velocity={}", b.name, mirrored(b.velocity)));
+  }
+  return o;
 }
 
 void read_back(Run& run, const fs::path& out_dir) {
@@ -137,11 +180,15 @@ void read_back(Run& run, const fs::path& out_dir) {
       run.t0 = 0.0;
       return;
     }
-    for (const char* c : {"t", "area", "kinetic_energy", kCenterColumn}) (void)h.column(c);
-    run.t0 = first_nonzero_time(h.column("t"), h.column(kCenterColumn));
+    if (run.case_name == kDamCase) {
+      for (const char* c : {"t", "area", "kinetic_energy", kDamFrontX}) (void)h.column(c);
+      run.t0 = 0.0;
+      return;
+    }
+    for (const char* c : {"t", "area", "kinetic_energy"}) (void)h.column(c);
+    run.t0 = first_nonzero_time(h.column("t"), h.column(run.center));
     if (!run.t0)
-      run.problem =
-          fmt::format("run {}: {} is zero throughout, no contact", run.name, kCenterColumn);
+      run.problem = fmt::format("run {}: {} is zero throughout, no contact", run.name, run.center);
   } catch (const std::exception& e) {
     run.history.reset();
     run.problem = fmt::format("run {}: {}", run.name, e.what());
@@ -155,8 +202,7 @@ bool usable(const Run& r) {
 double mean_ratio(const Run& r, double a, double b) {
   const Table& h = *r.history;
   const double T = r.duration();
-  return time_mean(h.column("t"), h.column(kCenterColumn), *r.t0 + a * T, *r.t0 + b * T) /
-         r.p_ref();
+  return time_mean(h.column("t"), h.column(r.center), *r.t0 + a * T, *r.t0 + b * T) / r.p_ref();
 }
 
 }  // namespace gannet::validation

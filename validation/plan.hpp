@@ -21,10 +21,15 @@ constexpr const char* kJetCase = "jet_plate";
 constexpr const char* kHemiCase = "bird_plate_hemi";
 constexpr const char* kFlatCase = "bird_plate_flat";
 constexpr const char* kGateCase = "gate_dam_break";
+constexpr const char* kEdgeCase = "bird_leading_edge";
+constexpr const char* kEdgeOffsetCase = "bird_leading_edge_offset";
+constexpr const char* kDamCase = "dam_break";
 constexpr const char* kGateTipX = "gate.tip.ux";  ///< the gate tip's horizontal displacement, m
 constexpr const char* kGateTipY = "gate.tip.uy";  ///< its vertical displacement, m
 constexpr const char* kCouplingColumn = "coupling_iterations";
 constexpr const char* kCenterColumn = "center.p";  ///< the centre probe's pressure, Pa
+constexpr const char* kApexColumn = "apex.p";      ///< the leading edge's apex pressure, Pa
+constexpr const char* kDamFrontX = "front.x";      ///< the dam break's surge front on the floor, m
 constexpr const char* kWallProbe = "wall";
 
 /// The cases, in the order their copies are written into the output folder's cases/.
@@ -34,8 +39,8 @@ const char* case_text(const std::string& name);
 
 /// A run of the plan: a case with its overrides, resolved, its result read back.
 struct Run {
-  std::string name;       ///< its folder under runs/
-  std::string case_name;  ///< jet_plate, bird_plate_hemi, bird_plate_flat, gate_dam_break
+  std::string name;                    ///< its folder under runs/
+  std::string case_name;               ///< one of case_names()
   std::vector<std::string> overrides;  ///< --set PATH=VALUE
   cases::CaseDef def;                  ///< resolved, as the run will resolve it
   std::string key;                     ///< to_toml(def): the same key is the same run
@@ -46,6 +51,8 @@ struct Run {
   double rho = 0.0;                    ///< density, kg/m^3
   double weight = 1.0;                 ///< estimated cost, for the ETA
   std::vector<double> profile_times;   ///< requested line-probe times, s
+  std::string center;                  ///< the history column of its impact pressure, Pa
+  std::string wall_condition;          ///< the fluid's, as the case file spells it
 
   std::filesystem::path dir, log;  ///< runs/<name>/ and its log
   JobResult result;
@@ -84,16 +91,33 @@ class Plan {
   std::filesystem::path cases_dir_;
 };
 
-/// The jet at u0, m/s, with h = L / l_over_h, and dt, s (nullopt: "auto", h/(3 u0)), and a
-/// wall condition (nullopt: the case's). Its line probe writes profiles about T/2 after the
-/// first contact that the geometry predicts (the gap over u0), a few steps either side, of
-/// which the profile study takes the nearest.
-std::size_t add_jet(Plan& plan, double u0, int l_over_h, std::optional<double> dt,
-                    std::optional<std::string> wall_condition = std::nullopt);
+/// A jet of cases/jet_plate.toml, as a run of the plan.
+struct JetSpec {
+  double u0 = 10.0;                                          ///< m/s
+  int l_over_h = 20;                                         ///< h = L / l_over_h
+  std::optional<double> dt = std::nullopt;                   ///< s; nullopt: "auto", h/(3 u0)
+  std::optional<std::string> wall_condition = std::nullopt;  ///< nullopt: the case's
+  bool long_jet = false;  ///< H = 10 L (REFERENCE: the plateau's jet) instead of the case's 5 L
+};
 
-/// A case as it is (a bird, the gate), named after it, with VTK files only at its first and last
-/// steps (output.vtk_interval=0); its index.
-std::size_t add_case(Plan& plan, const std::string& case_name);
+/// The long jet's height, m: 10 L, its lower edge one spacing above the plate as in the case.
+constexpr double kLongJetHeight = 0.2;
+
+/// The jet `spec`. Its line probe writes profiles about T/2 after the first contact that the
+/// geometry predicts (the gap over u0), a few steps either side, of which the profile study
+/// takes the nearest.
+std::size_t add_jet(Plan& plan, const JetSpec& spec);
+
+/// A case with `overrides` (and output.vtk_interval=0, VTK files only at the first and last
+/// steps, unless an override sets it), named after it and `suffix`; its index.
+std::size_t add_case(Plan& plan, const std::string& case_name,
+                     const std::vector<std::string>& overrides = {},
+                     const std::string& suffix = "");
+
+/// The --set overrides that mirror the bodies of `def` (x -> -x): their centres or tips, their
+/// directions and velocities. The targets are left as they are: every target validate runs is
+/// its own mirror image.
+std::vector<std::string> mirror_overrides(const cases::CaseDef& def);
 
 /// Reads a finished run back: its history and first contact, or why there are none.
 void read_back(Run& run, const std::filesystem::path& out_dir);

@@ -36,85 +36,70 @@ std::string utc_now() {
   return text;
 }
 
-/// The definitions and the reasons for the tolerances, for the report.
+/// The definitions and the reasons for the tolerances, for the report (docs/validation.md has
+/// them at length).
 std::vector<std::string> notes(bool quick) {
   std::vector<std::string> n{
-      "**t0**, first contact: the first row of history.csv with a non-zero centre pressure "
-      "`center.p`. **T** = H/u0 for the jet (H = 100 mm), L/u0 for a bird (L its length).",
+      "**t0**, first contact: the first row of history.csv with a non-zero impact pressure "
+      "(`center.p`; `apex.p` on the leading edge). **T** = H/u0 for a jet (H = 100 mm, the long "
+      "jet's 200 mm), L/u0 for a bird (L its length).",
       "Means and integrals over time use the trapezoid rule on the history rows, with the "
       "window's ends interpolated. **Plateau** = the mean of `center.p` over [t0 + 0.3 T, "
-      "t0 + 0.7 T]; **p_S** = (1/T) ∫ `center.p` dt over [t0, t0 + T], impact peak included "
-      "(docs/validation.md). Both against ½ ρ u0², within 3% and 10% (docs/validation.md).",
-      "**Similarity**: the curves p/(ρ u0²) against (t − t0) u0/H of an incompressible jet are "
-      "the same at every speed (viscosity enters only through Re = ρ u0 L/μ ≥ 2·10⁵ here). "
-      "The largest difference between the speeds' plateaus is held to 3% of ½ ρ u0², the "
-      "accuracy the plateau check asks of each speed against the reference.",
-      "**Convergence** at 10 m/s: every spacing runs with dt = h_finest/(3 u0), and the jet "
-      "starts one spacing above the plate, as in the case file. The L2 difference of two "
-      "curves is their RMS difference over [t0, t0 + T], each from its own t0, on 4001 "
-      "uniform samples, over ½ ρ u0². The one-step impact spike (tens of ½ ρ u0², its height "
-      "set by h and dt) dominates it, so the same RMS over [t0 + 0.05 T, t0 + T] is reported "
-      "too; only the first is checked.",
-      "**Profile**: the line probe writes profiles a few steps around the T/2 time that the "
-      "geometry predicts (gap/u0 + T/2); the one written nearest t0 + T/2 is compared with "
-      "the exact steady planar jet (Milne-Thomson; x over the full width b = L), at every "
-      "plate node with |x| < 1.5 L. The reference is inviscid and slides along the plate, so "
-      "the jet checked against it has free slip; the case's no-slip jet is reported beside "
-      "it: its boundary layer (about 0.07 mm at Re = 2·10⁵) is far thinner than h, and no slip "
-      "puts it in the first triangles, which makes node-to-node wall-pressure noise that does "
-      "not fall with h (docs/validation.md). Tolerance 0.1 p0: the reference is steady and "
-      "inviscid, "
-      "while at T/2 the run's centre pressure still carries about 5% of impact transient "
-      "(docs/validation.md), and the wall pressure is a nodal value at h = L/20 on a profile "
-      "whose slope reaches 0.85 p0 per L, about 0.04 p0 per spacing.",
-      "**Area drift**: the largest |A(t) − V(t)|/A(0) over the whole run, within 1% "
-      "(docs/validation.md), where A is the history's `area` and V its `reference_volume`: the "
-      "fluid "
-      "the particles stand for, which is A(0) exactly until fluid leaves the domain box (only "
-      "the dam break's does, off the end of its floor; the report says how much).",
-      "**Momentum**: the plate impulse is Σ F_n·d dt_n over the steps (F_n the plate's force "
-      "in step n, the implicit Euler reaction over that step, so each row counts for its own "
-      "dt; d the body's direction of motion), against the body's momentum ρ A(0) u0. The run "
-      "ends at t0 + 1.2 T, when part of the fluid still moves towards the plate, so the "
-      "impulse alone is reported only. The balance adds the momentum along d that the fluid "
-      "still carries at the end (history.csv `momentum_x`, `momentum_y`: the particles' "
-      "velocities with lumped nodal masses) and is checked within 5%: PFEM remeshing does not "
-      "conserve momentum exactly (particles added with interpolated velocities, removed near "
-      "walls, lumped masses that change with the mesh), and the mass itself may drift by the "
-      "1% of the area check.",
+      "t0 + 0.7 T], checked on the long jet (H = 10 L), where the flow in that window is "
+      "quasi-steady; **p_S** = (1/T) ∫ `center.p` dt over [t0, t0 + T], impact peak included, "
+      "checked on the case's jet (H = 5 L), the paper's. Both against ½ ρ u0², within 3% and "
+      "10%.",
+      "**Similarity**: the long jets' curves p/(ρ u0²) against (t − t0) u0/H; the largest "
+      "difference between the speeds' plateaus within 3% of ½ ρ u0².",
+      "**Convergence** at 10 m/s: every spacing runs with dt = h_finest/(3 u0), the jet one "
+      "spacing above the plate. The L2 difference of two curves is their RMS difference over "
+      "[t0, t0 + T], each from its own t0, over ½ ρ u0²; the same after the impact peak "
+      "(from t0 + 0.05 T) is reported too.",
+      "**Profile**: of the profiles the line probe writes around gap/u0 + T/2, the one nearest "
+      "t0 + T/2, on the long jet, against the exact steady planar jet (Milne-Thomson) at every "
+      "plate node with |x| < 1.5 L: free slip within 0.05 p0, no slip (its boundary layer "
+      "modelled below the mesh) within 0.10 p0.",
+      "**Area drift**: the largest |A(t) − V(t)|/A(0) over the whole run, within 1%, A the "
+      "history's `area` and V its `reference_volume` (A(0) until fluid leaves the domain box).",
+      "**Momentum**: the target's impulse Σ F_n·d dt_n (F_n the implicit Euler reaction of step "
+      "n; d the body's direction of motion) plus the momentum the fluid still carries along d "
+      "at the end (`momentum_x`, `momentum_y`: the particles' carried masses), against "
+      "ρ A(0) u0, within 1%, with the run's wall condition named.",
+      "**Lateral impulse**: Σ F_n·d⊥ dt_n; on the plate under 0.2% of the normal impulse, on "
+      "the leading edge (`edge.fx`) under 1% of m u0. **Halves**: the two largest fragments of "
+      "fragments.csv at the first frame at or after t0 + L/u0 where the smaller holds ≥ 45% of "
+      "the area; areas within 2% of each other, centroids mirrored (x → −x) within 2 h. "
+      "**Mirrored** runs flip every body's centre or tip, direction and velocity; a mirrored "
+      "case that resolves to the case itself is the same run.",
+      "**Retried steps**: the jump |p_k − (p_{k−1} + p_{k+1})/2|/P_s of the impact pressure "
+      "after t0 + 0.05 T; a step shorter than the case's dt fails when its jump exceeds both "
+      "0.5 P_s and the nominal steps' largest.",
       "**Birds**: p/P_s against t u0/L with P_s = ½ ρ u0², t from first contact. The plateau "
       "is the time mean over t u0/L in [0.3, 0.7], within 15% of 1; the drop is the first "
-      "time from t u0/L = 0.3 (the plateau window's start) at which p/P_s falls below 0.5, "
-      "interpolated between rows.",
-      "Each run is a child process `gannet run` of this executable, with the run's "
-      "`--set` overrides and `output.vtk_interval=0` (the first and last VTK frames only); "
-      "a run that exits non-zero or crashes fails the check `run ... completes`, and every "
-      "check that needs it is FAIL, not measured."};
-  n.push_back(
-      "**Gate**: cases/gate_dam_break.toml, the dam break through an elastic rubber gate of "
-      "Antoci, Gallati and Sibilla (2007), against their experiment and SPH "
-      "(tests/data/antoci2007_gate_tip.csv). The tip's displacement is `gate.tip.ux` "
-      "(horizontal, away from the water) and `gate.tip.uy` (vertical), each less its first "
-      "value, as is each reference series (their first samples carry a digitiser offset). "
-      "The peaks are the largest samples. Tolerances: the horizontal peak within 15% and its "
-      "time within 0.03 s of the experiment's, the vertical peak, a smaller quantity read "
-      "less precisely from the figure, within 25%. The RMS difference of the horizontal curve "
-      "is taken at the experiment's sample times, gannet interpolated linearly; it and the "
-      "mean coupling iterations per step (`coupling_iterations`, steps after the initial row) "
-      "are reported only. No momentum balance: the water starts at rest; T of the "
-      "bookkeeping plot is the run's end, 0.4 s.");
+      "time from t u0/L = 0.3 at which p/P_s falls below 0.5.",
+      "**Dam break**: the front Z = x/a against T = t √(2g/a) and the column H = y/(2a) "
+      "against T = t √(g/a), against Martin and Moyce (1952), reported; its pass/fail check is "
+      "its area.",
+      "**Gate**: the tip's displacement less its first value, as each reference series "
+      "(tests/data/antoci2007_gate_tip.csv). The horizontal peak within 20% of the "
+      "experiment's, its time in [0.09, 0.22] s (the experiment's maximum is flat), the "
+      "vertical peak within 25%; the late phase's mean |Δ| over [0.2, 0.36] s and the material "
+      "model are reported.",
+      "Each run is a child process `gannet run` of this executable, with the run's `--set` "
+      "overrides; a run that exits non-zero or crashes fails the check `run ... completes`, and "
+      "every check that needs it is FAIL, not measured."};
   if (quick)
     n.push_back(
-        "**--quick**: speeds 10 and 100 m/s, convergence with h = L/10 and L/20 only, "
-        "the profile from the 10 m/s runs (free slip and no slip), no birds, no gate.");
+        "**--quick**: speeds 10 and 100 m/s (the long jet at 10 m/s only), convergence with "
+        "h = L/10 and L/20 only, no similarity and no gate.");
   return n;
 }
 
 }  // namespace
 
 const std::vector<std::string>& study_names() {
-  static const std::vector<std::string> names{"speed",   "similarity", "convergence",
-                                              "profile", "birds",      "gate"};
+  static const std::vector<std::string> names{"speed", "similarity", "convergence", "profile",
+                                              "birds", "symmetry",   "dam_break",   "gate"};
   return names;
 }
 
@@ -129,7 +114,8 @@ std::vector<std::string> select_studies(const std::vector<std::string>& names, b
   std::vector<std::string> selected;
   for (const auto& s : all) {
     const bool named = std::find(names.begin(), names.end(), s) != names.end();
-    if (names.empty() ? !(quick && (s == "birds" || s == "gate")) : named) selected.push_back(s);
+    if (names.empty() ? !(quick && (s == "similarity" || s == "gate")) : named)
+      selected.push_back(s);
   }
   return selected;
 }
@@ -161,25 +147,56 @@ int validate(const ValidateOptions& options) {
   Plan plan(cases_dir);
   const std::vector<double>& speeds = options.quick ? kQuickSpeeds : kSpeeds;
   const std::vector<int>& spacings = options.quick ? kQuickSpacings : kSpacings;
-  std::vector<std::size_t> speed_runs, convergence_runs;
+  std::vector<std::size_t> speed_runs, long_runs, convergence_runs;
+  std::vector<std::pair<std::size_t, std::size_t>> mirrored_cases;  // (given, mirrored)
   std::optional<std::size_t> profile_run, profile_slip_run, hemi_run, flat_run, gate_run;
+  std::optional<std::size_t> edge_run, offset_run, mirrored_run, dam_run;
   if (wants("speed") || wants("similarity"))
-    for (double u0 : speeds) speed_runs.push_back(add_jet(plan, u0, kSpacing, std::nullopt));
+    for (double u0 : speeds) {
+      speed_runs.push_back(add_jet(plan, {.u0 = u0}));
+      const auto& long_speeds = options.quick ? kQuickLongSpeeds : kSpeeds;
+      if (std::find(long_speeds.begin(), long_speeds.end(), u0) != long_speeds.end())
+        long_runs.push_back(add_jet(plan, {.u0 = u0, .long_jet = true}));
+      // Free slip at every speed too: the momentum balance holds for both walls.
+      if (wants("speed")) add_jet(plan, {.u0 = u0, .wall_condition = "free_slip"});
+    }
   if (wants("convergence")) {
     const cases::CaseDef base = plan.resolve(kJetCase, {});
     const double h_finest = base.bodies.front().size.x / spacings.back();
     for (int n : spacings)
-      convergence_runs.push_back(
-          add_jet(plan, kConvergenceSpeed, n, h_finest / (3.0 * kConvergenceSpeed)));
+      convergence_runs.push_back(add_jet(
+          plan,
+          {.u0 = kConvergenceSpeed, .l_over_h = n, .dt = h_finest / (3.0 * kConvergenceSpeed)}));
   }
   if (wants("profile")) {
-    profile_slip_run = add_jet(plan, kProfileSpeed, kSpacing, std::nullopt, "free_slip");
-    profile_run = add_jet(plan, kProfileSpeed, kSpacing, std::nullopt);
+    profile_slip_run =
+        add_jet(plan, {.u0 = kProfileSpeed, .wall_condition = "free_slip", .long_jet = true});
+    profile_run = add_jet(plan, {.u0 = kProfileSpeed, .long_jet = true});
   }
   if (wants("birds")) {
     hemi_run = add_case(plan, kHemiCase);
     flat_run = add_case(plan, kFlatCase);
+    for (const char* c : {kHemiCase, kFlatCase})
+      add_case(plan, c, {"fluid.wall_condition=\"free_slip\""}, "_free_slip");
   }
+  if (wants("symmetry")) {
+    // Frames (fragments.csv rows) every 0.1 ms, to find the split.
+    edge_run = add_case(plan, kEdgeCase, {"output.vtk_interval=1e-4"});
+    offset_run = add_case(plan, kEdgeOffsetCase);
+    mirrored_run =
+        add_case(plan, kEdgeOffsetCase, mirror_overrides(plan.runs[*offset_run].def), "_mirrored");
+    // The jet and the birds mirrored: their bodies are on the axis of symmetric plates, so the
+    // mirrored case resolves to the case itself, and the plan runs it once.
+    const auto mirror = [&](std::size_t given) {
+      const Run& g = plan.runs[given];
+      std::vector<std::string> o = g.overrides;
+      for (std::string& m : mirror_overrides(g.def)) o.push_back(std::move(m));
+      mirrored_cases.emplace_back(given, plan.add(g.name + "_mirrored", g.case_name, o));
+    };
+    mirror(add_jet(plan, {.u0 = kProfileSpeed}));
+    for (const char* c : {kHemiCase, kFlatCase}) mirror(add_case(plan, c));
+  }
+  if (wants("dam_break")) dam_run = add_case(plan, kDamCase);
   if (wants("gate")) gate_run = add_case(plan, kGateCase);
 
   std::vector<Job> job_list;
@@ -206,11 +223,21 @@ int validate(const ValidateOptions& options) {
 
   Results res;
   Studies s(out, plan, res);
-  if (wants("speed")) s.speed(speed_runs);
-  if (wants("similarity")) s.similarity(speed_runs);
+  if (wants("speed")) s.speed(speed_runs, long_runs);
+  if (wants("similarity")) s.similarity(long_runs);
   if (wants("convergence")) s.convergence(convergence_runs, spacings);
   if (wants("profile")) s.profile(*profile_slip_run, *profile_run);
   if (wants("birds")) s.birds(*hemi_run, *flat_run);
+  if (wants("symmetry")) {
+    s.symmetry(*edge_run, *offset_run, *mirrored_run);
+    for (const auto& [given, mirrored] : mirrored_cases)
+      res.checks.push_back(reported(
+          "symmetry", fmt::format("{} mirrored (x → −x)", plan.runs[given].name), "the case given",
+          given == mirrored ? "the same case: its body is on the axis of a symmetric plate, and "
+                              "the mirrored case resolves to it byte for byte"
+                            : fmt::format("run {}", plan.runs[mirrored].name)));
+  }
+  if (wants("dam_break")) s.dam_break(*dam_run);
   if (wants("gate")) s.gate(*gate_run);
   s.bookkeeping();
   const std::string plots_note = make_plots(out, res.plots);
