@@ -79,7 +79,7 @@ std::vector<TableSchema> schema() {
       {"fluid",
        false,
        {"density", "viscosity", "gravity", "spacing", "alpha", "omega", "gamma", "contact_distance",
-        "mass_correction", "scaling_velocity", "wall_condition"}},
+        "initial_contact_distance", "mass_correction", "scaling_velocity", "wall_condition"}},
       {"solver", false, {"picard_tolerance", "picard_max_iterations", "linear_solver", "pspg_tau"}},
       {"time", false, {"dt", "end", "max_retries", "hold_steps"}},
       {"domain", false, {"box"}},
@@ -165,6 +165,15 @@ class Reader {
           fmt::format("must be {} (below alpha = {}), not {}", below_alpha.describe(), f.alpha,
                       f.contact_distance),
           "Set contact_distance below alpha, e.g. contact_distance = 0.4 with alpha = 1.2");
+    f.initial_contact_distance = s.number("initial_contact_distance", f.contact_distance, kPositive,
+                                          "multiples of h", "0.7");
+    if (!below_alpha.contains(f.initial_contact_distance))
+      throw InputError(s.has("initial_contact_distance") ? s.where("initial_contact_distance")
+                                                         : SourceLocation{source_, 0},
+                       s.dotted("initial_contact_distance"),
+                       fmt::format("must be {} (below alpha = {}), not {}", below_alpha.describe(),
+                                   f.alpha, f.initial_contact_distance),
+                       "Set initial_contact_distance below alpha, e.g. 0.7 with alpha = 1.2");
     f.mass_correction = s.number("mass_correction", f.mass_correction, kUnitClosed, "", "0.2");
     const std::optional<double> u = s.number_or_auto("scaling_velocity", kPositive, "m/s", "10.0");
     def.scaling_velocity_auto = !u.has_value();
@@ -614,6 +623,8 @@ std::string to_toml(const CaseDef& def) {
   w.line("omega", toml_number(f.omega));
   w.line("gamma", toml_number(f.gamma), "multiple of h");
   w.line("contact_distance", toml_number(f.contact_distance), "multiple of h");
+  w.line("initial_contact_distance", toml_number(f.initial_contact_distance),
+         "multiple of h, the first mesh's");
   w.line("mass_correction", toml_number(f.mass_correction),
          "fraction of the volume error restored per step");
   w.line("scaling_velocity",

@@ -17,6 +17,9 @@ std::string check(const FluidDef& d) {
     return fmt::format("gamma must be in (0, 1), not {}", d.gamma);
   if (!(d.contact_distance > 0.0 && d.contact_distance < d.alpha))
     return fmt::format("contact_distance must be in (0, alpha), not {}", d.contact_distance);
+  if (!(d.initial_contact_distance >= 0.0 && d.initial_contact_distance < d.alpha))
+    return fmt::format("initial_contact_distance must be in [0, alpha), not {}",
+                       d.initial_contact_distance);
   if (!(d.mass_correction >= 0.0 && d.mass_correction <= 1.0))
     return fmt::format("mass_correction must be in [0, 1], not {}", d.mass_correction);
   if (!positive(d.scaling_velocity))

@@ -41,6 +41,10 @@ struct FluidDef {
   double gamma = 0.5;         ///< remove one of two fluid particles closer than gamma h
   double contact_distance =
       0.4;  ///< a new triangle bridges a gap only under this times h (> u0 dt / h)
+  /// The same for the first mesh only, multiple of h: a body seeded at rest against its walls
+  /// (half a spacing off them or more) touches them from the start, while the gaps that open
+  /// and close later are bridged only under contact_distance. 0: contact_distance.
+  double initial_contact_distance = 0.0;
   double scaling_velocity = 0.0;  ///< U of the PSPG tau = h_e/(2U), m/s (> 0)
   /// Mass correction: the fraction of each fragment's area error (its area against the sum of
   /// its particles' reference volumes, Particles::volume) that the continuity equation sets out

@@ -46,8 +46,10 @@ void FluidSolver::initialize(const WallNodes& walls) {
   state_.walls = walls;
   state_.has_walls = true;
   Particles& P = state_.particles;
+  const double first_contact =
+      def_.initial_contact_distance > 0.0 ? def_.initial_contact_distance : def_.contact_distance;
   state_.mesh = build_mesh(P.x, P.y, walls.x, walls.y, walls.segments,
-                           {def_.spacing, def_.alpha, def_.contact_distance});
+                           {def_.spacing, def_.alpha, first_contact});
   const Mesh& mesh = state_.mesh;
   for (std::size_t i = 0; i < P.size(); ++i)
     P.flags[i] = (mesh.free_surface[i] ? kFreeSurface : 0) | (mesh.in_element[i] ? kInElement : 0);

@@ -111,6 +111,18 @@ TEST_F(CaseReader, SyntaxErrorNamesFileAndLine) {
   EXPECT_TRUE(contains(m, "TOML syntax error"));
 }
 
+TEST_F(CaseReader, InitialContactDistanceDefaultsToTheContactDistanceAndStaysBelowAlpha) {
+  const CaseDef def = resolve_case(read_case_string(kValid, "t", {"fluid.contact_distance=0.3"}));
+  EXPECT_EQ(def.fluid.initial_contact_distance, 0.3);
+  const CaseDef set = resolve_case(read_case_string(
+      kValid, "t", {"fluid.contact_distance=0.4", "fluid.initial_contact_distance=0.7"}));
+  EXPECT_EQ(set.fluid.contact_distance, 0.4);
+  EXPECT_EQ(set.fluid.initial_contact_distance, 0.7);
+  const std::string m = error_of(with_line(kWallLine, "initial_contact_distance = 1.5"));
+  expect_located(m, kWallLine, "fluid.initial_contact_distance");
+  EXPECT_TRUE(contains(m, "below alpha = 1.2")) << m;
+}
+
 TEST_F(CaseReader, UnknownKeyIsAnError) {
   // A key that is not in the schema, in a known table.
   const std::string m = error_of(with_line(4, "colour = \"blue\""));
@@ -489,6 +501,7 @@ void expect_same(const CaseDef& a, const CaseDef& b) {
   EXPECT_EQ(f.omega, g.omega);
   EXPECT_EQ(f.gamma, g.gamma);
   EXPECT_EQ(f.contact_distance, g.contact_distance);
+  EXPECT_EQ(f.initial_contact_distance, g.initial_contact_distance);
   EXPECT_EQ(f.mass_correction, g.mass_correction);
   EXPECT_EQ(a.scaling_velocity_auto, b.scaling_velocity_auto);
   EXPECT_EQ(f.scaling_velocity, g.scaling_velocity);

@@ -19,8 +19,10 @@ using namespace gannet::fluid::fixtures;
 // walls rise to the free surface.
 // Run with each linear solver, and under each wall condition: the tank's corners must hold the
 // fluid under the sliding ones too.
-void check_hydrostatic_column(LinearSolverKind solver,
-                              WallCondition wall = WallCondition::no_slip) {
+// With `initial_contact`, the first mesh alone bridges the particles' h/2 to the walls, and
+// later gaps only contact_distance = 0.4 h.
+void check_hydrostatic_column(LinearSolverKind solver, WallCondition wall = WallCondition::no_slip,
+                              bool initial_contact = false) {
   const double h = 0.01, g = 9.81;  // m, m/s^2
   const int n = 10;                 // 10 x 10 particles: a 0.1 m square column
   FluidDef def = water(h, std::sqrt(g * n * h));
@@ -28,6 +30,7 @@ void check_hydrostatic_column(LinearSolverKind solver,
   def.linear_solver = solver;
   def.wall_condition = wall;
   def.contact_distance = 0.6;
+  if (initial_contact) def.contact_distance = 0.4, def.initial_contact_distance = 0.6;
   const double top = (n - 0.5) * h;
   std::vector<std::array<double, 2>> tank{{0.0, top},   {0.0, 0.5 * h},   {0.0, 0.0},
                                           {n * h, 0.0}, {n * h, 0.5 * h}, {n * h, top}};
@@ -54,6 +57,10 @@ void check_hydrostatic_column(LinearSolverKind solver,
   double fy = 0.0;
   for (double f : loads.fy) fy += f;
   EXPECT_NEAR(fy, -kRho * g * fluid.area(), 0.02 * kRho * g * fluid.area());
+}
+
+TEST(FluidFlows, HydrostaticColumnTouchesItsTankThroughTheFirstMeshsContact) {
+  check_hydrostatic_column(LinearSolverKind::umfpack, WallCondition::no_slip, true);
 }
 
 TEST(FluidFlows, HydrostaticColumnKeepsRhoGDepth) {

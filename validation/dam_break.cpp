@@ -4,8 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -83,13 +85,19 @@ void Studies::dam_break(std::size_t index) {
       }
     }
     write("dam_break.csv", csv);
-    // The signed lead, over the experiment's samples inside the run.
+    // The front until it reaches the right wall, where it stops (the experiment's floor ran
+    // on): the first time it comes within a spacing of its farthest.
+    double z_max = 0.0;
+    for (double v : z) z_max = std::max(z_max, v);
+    std::size_t wall = 0;
+    while (wall + 1 < z.size() && z[wall] < z_max - r.spacing() / a) ++wall;
+    // The signed lead, over the experiment's samples inside the run, up to `until`.
     const auto lead = [](const std::vector<double>& tt, const std::vector<double>& v,
-                         const Series& s) -> std::string {
+                         const Series& s, double until) -> std::string {
       double sum = 0.0, lo = 0.0, hi = 0.0;
       std::size_t n = 0;
       for (std::size_t k = 0; k < s.t.size(); ++k) {
-        if (tt.empty() || s.t[k] < tt.front() || s.t[k] > tt.back()) continue;
+        if (tt.empty() || s.t[k] < tt.front() || s.t[k] > std::min(tt.back(), until)) continue;
         const double d = interpolate(tt, v, s.t[k]) - s.value[k];
         lo = n ? std::min(lo, d) : d, hi = n ? std::max(hi, d) : d;
         sum += d, ++n;
@@ -98,10 +106,14 @@ void Studies::dam_break(std::size_t index) {
       return fmt::format("{:+.3f} ({} samples, from {:+.3f} to {:+.3f})",
                          sum / static_cast<double>(n), n, lo, hi);
     };
-    res_.checks.push_back(reported("dam_break", front_name, front_ref, lead(tz, z, front)));
+    res_.checks.push_back(
+        reported("dam_break", front_name, front_ref,
+                 fmt::format("{}, until it meets the right wall at T = {:.3g} (t = {:.3g} s)",
+                             lead(tz, z, front, tz[wall]), tz[wall], t[wall])));
     res_.checks.push_back(
         reported("dam_break", height_name, height_ref,
-                 hh.empty() ? std::string("no column probe in the case") : lead(th, hh, height)));
+                 hh.empty() ? std::string("no column probe in the case")
+                            : lead(th, hh, height, std::numeric_limits<double>::infinity())));
   } catch (const std::exception& e) {
     write("dam_break.csv", csv);
     res_.checks.push_back(

@@ -22,7 +22,9 @@ for name, color, style, label in styles:
         continue
     ax.plot(T[mask], v[mask], color=color, label=label, **style)
 ax.axhline(4.0, color="0.5", lw=0.8, ls="--", label="the right wall, Z = 4")
-ax.set_xlim(0.0, 4.0)
+# As far as the experiment goes, and a little more.
+measured = [T[m] for name, m in series.items() if name.startswith("mm_") and m.any()]
+ax.set_xlim(0.0, 1.1 * max(float(t.max()) for t in measured) if measured else 4.0)
 ax.set_ylim(0.0, 4.3)
 ax.set_xlabel("T (dimensionless time)")
 ax.set_ylabel("Z = x/a (front), H = y/(2a) (column)")
