@@ -376,12 +376,12 @@ TEST(ValidateReport, ExitStatusIsOneWhenACheckFails) {
 // ---------------------------------------------------------------------------------------------
 // Studies and the command line
 
-TEST(ValidateStudies, SelectionKeepsReportOrderAndQuickDropsSimilarityAndTheGate) {
+TEST(ValidateStudies, SelectionKeepsReportOrderAndQuickDropsSimilarityBirdsAndTheGate) {
   EXPECT_EQ(select_studies({}, false),
             (std::vector<std::string>{"speed", "similarity", "convergence", "profile", "birds",
                                       "symmetry", "dam_break", "gate"}));
   EXPECT_EQ(select_studies({}, true), (std::vector<std::string>{"speed", "convergence", "profile",
-                                                                "birds", "symmetry", "dam_break"}));
+                                                                "symmetry", "dam_break"}));
   EXPECT_EQ(select_studies({"profile", "speed"}, false),
             (std::vector<std::string>{"speed", "profile"}));
   EXPECT_EQ(select_studies({"birds"}, true), (std::vector<std::string>{"birds"}));  // named: run

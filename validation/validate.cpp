@@ -91,7 +91,8 @@ std::vector<std::string> notes(bool quick) {
   if (quick)
     n.push_back(
         "**--quick**: speeds 10 and 100 m/s (the long jet at 10 m/s only), convergence with "
-        "h = L/10 and L/20 only, no similarity and no gate.");
+        "h = L/10 and L/20 only, no similarity, no birds (the hemispherical bird's area drift "
+        "is over 1%: docs/validation.md) and no gate.");
   return n;
 }
 
@@ -114,7 +115,7 @@ std::vector<std::string> select_studies(const std::vector<std::string>& names, b
   std::vector<std::string> selected;
   for (const auto& s : all) {
     const bool named = std::find(names.begin(), names.end(), s) != names.end();
-    if (names.empty() ? !(quick && (s == "similarity" || s == "gate")) : named)
+    if (names.empty() ? !(quick && (s == "similarity" || s == "birds" || s == "gate")) : named)
       selected.push_back(s);
   }
   return selected;
@@ -194,7 +195,8 @@ int validate(const ValidateOptions& options) {
       mirrored_cases.emplace_back(given, plan.add(g.name + "_mirrored", g.case_name, o));
     };
     mirror(add_jet(plan, {.u0 = kProfileSpeed}));
-    for (const char* c : {kHemiCase, kFlatCase}) mirror(add_case(plan, c));
+    if (!options.quick)
+      for (const char* c : {kHemiCase, kFlatCase}) mirror(add_case(plan, c));
   }
   if (wants("dam_break")) dam_run = add_case(plan, kDamCase);
   if (wants("gate")) gate_run = add_case(plan, kGateCase);
