@@ -222,3 +222,49 @@ TEST(FluidFlows, ModelledNoSlipShearIsStokesFirstProblem) {
       "lost %.6g N s/m\n",
       length, t, taken, stokes * length, p0 - fluid.momentum().x);
 }
+
+// A step shorter than the nominal one (a retry at dt/2) removes the remeshing's divergence and
+// applies the mass correction at the nominal rate, so that its pressure stays near the nominal
+// step's: a block impacting a plate at 10 m/s, from the same states through the impact, the
+// pressure under its axis of a dt/2 step against the dt step's, with nominal_dt = dt and without
+// (each step removing all of it, the paper's).
+TEST(FluidFlows, AHalfStepKeepsNearTheNominalStepsPressure) {
+  const double h = 1e-3, U = 10.0, dt = h / (3 * U), p0 = 0.5 * kRho * U * U;
+  const WallNodes plate = polyline({{-0.03, 0.0}, {0.03, 0.0}}, h);
+  std::size_t centre = 0;  // the plate node at x = 0, under the block's axis
+  for (std::size_t j = 0; j < plate.size(); ++j)
+    if (std::abs(plate.x[j]) < std::abs(plate.x[centre])) centre = j;
+  FluidDef def = water(h, U);
+  def.nominal_dt = dt;
+  FluidDef paper = def;
+  paper.nominal_dt = 0.0;
+  FluidSolver fluid(def, block(20, 20, h, -0.01, 1.5 * h, 0.0, -U));
+  FluidSolver each(paper, block(20, 20, h, -0.01, 1.5 * h, 0.0, -U));
+  fluid.initialize(plate);
+  each.initialize(plate);
+  auto peak_after = [&](FluidSolver& f, const FluidSolver::State& from, double step) {
+    f.restore_state(from);
+    f.step(step, plate);
+    return f.wall_loads().p[centre];
+  };
+  double worst = 0.0, worst_paper = 0.0;  // |p(dt/2) - p(dt)| / p0
+  for (int s = 1; s <= 45; ++s) {
+    ASSERT_NO_THROW(fluid.step(dt, plate)) << "step " << s;
+    if (s < 9 || s % 3 != 0) continue;  // past the impact's first steps
+    const FluidSolver::State state = fluid.save_state();
+    const double nominal = peak_after(fluid, state, dt);
+    const double half = peak_after(fluid, state, 0.5 * dt);
+    const double half_paper = peak_after(each, state, 0.5 * dt);
+    fluid.restore_state(state);
+    worst = std::max(worst, std::abs(half - nominal) / p0);
+    worst_paper = std::max(worst_paper, std::abs(half_paper - nominal) / p0);
+    std::printf("step %2d: centre p/p0 at dt %.3f, dt/2 %.3f, dt/2 removing all %.3f\n", s,
+                nominal / p0, half / p0, half_paper / p0);
+  }
+  // Measured: 1.13 p0 at most (step 9; about +0.7 p0 through the middle of the impact),
+  // against 3.14 p0 removing all of it. What is left is not tau (tau scaled with dt moves it by
+  // 0.02 p0); the 0.5 p0 is met in gannet validate's retried steps, not here.
+  EXPECT_LT(worst, 0.5 * worst_paper);
+  std::printf("largest |p(dt/2) - p(dt)|: %.3f p0 at the nominal rate, %.3f p0 removing all\n",
+              worst, worst_paper);
+}
