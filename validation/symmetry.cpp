@@ -84,8 +84,8 @@ void Studies::symmetry(std::size_t edge, std::size_t offset, std::size_t mirrore
         "symmetry.png",
         {"symmetry.csv"},
         "The bird on the symmetric leading edge: the shares of the fluid area of its two largest "
-        "fragments (left and right of the edge) and of the spray against (t − t0)/T, and the "
-        "lateral offset of the halves' mirrored centroids, in h.",
+        "fragments and of the spray against (t − t0) u0/L, the frame measured, and, while the "
+        "two are halves, how far their centroids are from mirror images, in h.",
         {}},
        "symmetry.py"});
   if (!usable(r)) {
