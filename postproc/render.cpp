@@ -1,5 +1,5 @@
 // render_run (render.hpp): PNG frames of a run with VTK, off screen under an X display, and an
-// animation of them with ffmpeg or ImageMagick.
+// animation of them with ffmpeg or ImageMagick. What it reads of the run is in render_input.cpp.
 
 #include "postproc/render.hpp"
 
@@ -11,10 +11,8 @@
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
-#include <vtkCommand.h>
 #include <vtkDataSetMapper.h>
 #include <vtkDoubleArray.h>
-#include <vtkExecutive.h>
 #include <vtkIdList.h>
 #include <vtkIntArray.h>
 #include <vtkLookupTable.h>
@@ -36,19 +34,12 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkVariant.h>
 #include <vtkWindowToImageFilter.h>
-#include <vtkXMLPolyDataReader.h>
-#include <vtkXMLReader.h>
-#include <vtkXMLUnstructuredGridReader.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <limits>
 #include <map>
-#include <regex>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -56,6 +47,7 @@
 #include "common/error.hpp"
 #include "postproc/animation.hpp"
 #include "postproc/colour_map.hpp"
+#include "postproc/render_input.hpp"
 #include "postproc/xvfb.hpp"
 
 namespace gannet::postproc {
@@ -73,199 +65,6 @@ RenderField parse_render_field(const std::string& name) {
 namespace {
 
 constexpr const char* kScalarName = "gannet_render_scalar";
-
-struct PvdEntry {
-  double time_s;
-  fs::path file;  // absolute, or relative to the working folder
-};
-
-std::string xml_unescape(std::string s) {
-  const std::array<std::pair<const char*, const char*>, 5> table{
-      {{"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&apos;", "'"}, {"&amp;", "&"}}};
-  for (const auto& [from, to] : table) {
-    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + 1))
-      s.replace(at, std::strlen(from), to);
-  }
-  return s;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// The DataSet entries of a .pvd, in file order; files resolved against the .pvd's folder.
-std::vector<PvdEntry> read_pvd(const fs::path& pvd) {
-  const std::string text = read_text(pvd);
-  std::vector<PvdEntry> out;
-  const std::regex dataset(R"(<DataSet\b([^>]*)>)");
-  const std::regex timestep(R"(\btimestep\s*=\s*"([^"]*)\")");
-  const std::regex file(R"(\bfile\s*=\s*"([^"]*)\")");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), dataset);
-       it != std::sregex_iterator(); ++it) {
-    const std::string attrs = (*it)[1].str();
-    std::smatch t, f;
-    if (!std::regex_search(attrs, f, file)) continue;
-    double time = 0.0;
-    if (std::regex_search(attrs, t, timestep)) {
-      try {
-        time = std::stod(xml_unescape(t[1].str()));
-      } catch (const std::exception&) {
-        throw InputError({pvd.string(), 0}, "",
-                         fmt::format("timestep '{}' is not a number", t[1].str()),
-                         "Re-run the case to rewrite the file");
-      }
-    }
-    fs::path p = xml_unescape(f[1].str());
-    if (p.is_relative()) p = pvd.parent_path() / p;
-    out.push_back({time, p});
-  }
-  return out;
-}
-
-/// The case name under [case] in case.resolved.toml, or `fallback`.
-std::string read_case_name(const fs::path& toml, const std::string& fallback) {
-  std::istringstream in(read_text(toml));
-  std::string line;
-  bool in_case = false;
-  const std::regex name_re(R"(^\s*name\s*=\s*"([^"]*)\")");
-  while (std::getline(in, line)) {
-    const auto first = line.find_first_not_of(" \t");
-    if (first != std::string::npos && line[first] == '[') {
-      in_case = line.compare(first, 6, "[case]") == 0;
-      continue;
-    }
-    std::smatch m;
-    if (in_case && std::regex_search(line, m, name_re)) return m[1].str();
-  }
-  return fallback;
-}
-
-const char* field_array(RenderField f) {
-  switch (f) {
-    case RenderField::kPressure:
-      return "pressure";
-    case RenderField::kVelocity:
-      return "velocity";
-    case RenderField::kFragment:
-      return "fragment";
-  }
-  return "pressure";
-}
-
-/// A fluid file read back, with what the renderer needs of it.
-struct FluidData {
-  vtkSmartPointer<vtkUnstructuredGrid> grid;
-  std::vector<char> particle;  ///< per node: a fluid particle (not a wall node)
-  std::vector<int> fragment;   ///< per node: its stable fragment id, -1 for none
-  std::vector<double> value;   ///< per node: p (Pa) or |u| (m/s); empty for fragments
-};
-
-/// Collects the errors VTK reports on an object, which it would otherwise print raw.
-class ErrorSink : public vtkCommand {
- public:
-  static ErrorSink* New() { return new ErrorSink; }
-  void Execute(vtkObject*, unsigned long, void* data) override {
-    if (first.empty() && data != nullptr) first = static_cast<const char*>(data);
-  }
-  std::string first;
-};
-
-/// VTK's own text of an error: the line after "ERROR: In <file>, line <n>", without the object's
-/// address.
-std::string vtk_reason(const std::string& raw) {
-  std::istringstream in(raw);
-  std::string line, reason;
-  while (std::getline(in, line))
-    if (!line.empty() && line.rfind("ERROR:", 0) != 0) {
-      reason = line;
-      break;
-    }
-  const std::size_t colon = reason.find("): ");
-  if (colon != std::string::npos) reason = reason.substr(colon + 3);
-  while (!reason.empty() && (reason.back() == ' ' || reason.back() == '.')) reason.pop_back();
-  return reason;
-}
-
-/// Reads `file` with `reader`, VTK's messages kept quiet; throws InputError (exit 2) naming the
-/// file when it is empty, cut short or not a VTK XML file of `what`.
-void read_quietly(vtkXMLReader& reader, const fs::path& file, const char* what) {
-  const std::string fix =
-      "Re-run the case to rewrite its output (gannet run CASE --out DIR), or remove the frame's "
-      "DataSet line from the .pvd";
-  std::error_code ec;
-  if (fs::file_size(file, ec) == 0 && !ec)
-    throw InputError({file.string(), 0}, "", fmt::format("the {} file is empty (0 bytes)", what),
-                     fix);
-  // A whole VTK XML file ends with its closing tag; VTK reads a file cut inside its appended
-  // binary data without a word, and would draw what it made of it.
-  {
-    std::ifstream in(file, std::ios::binary);
-    in.seekg(0, std::ios::end);
-    const std::streamoff size = in.tellg();
-    std::string tail(static_cast<std::size_t>(std::min<std::streamoff>(size, 64)), '\0');
-    in.seekg(size - static_cast<std::streamoff>(tail.size()));
-    in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
-    if (!in || tail.find("</VTKFile>") == std::string::npos)
-      throw InputError(
-          {file.string(), 0}, "",
-          fmt::format("the {} file is cut short: it does not end with </VTKFile>", what), fix);
-  }
-  vtkNew<ErrorSink> sink;
-  reader.SetFileName(file.c_str());
-  reader.AddObserver(vtkCommand::ErrorEvent, sink);
-  reader.GetExecutive()->AddObserver(vtkCommand::ErrorEvent, sink);
-  const vtkTypeBool display = vtkObject::GetGlobalWarningDisplay();
-  vtkObject::GlobalWarningDisplayOff();  // the XML parser inside reports to no observer
-  const int ok = reader.GetExecutive()->Update();
-  vtkObject::SetGlobalWarningDisplay(display);
-  if (ok != 1 || !sink->first.empty())
-    throw InputError(
-        {file.string(), 0}, "",
-        fmt::format("cannot read the {} file: it is cut short or damaged{}", what,
-                    sink->first.empty() ? "" : " (VTK: " + vtk_reason(sink->first) + ")"),
-        fix);
-}
-
-FluidData read_fluid(const fs::path& file, RenderField field) {
-  vtkNew<vtkXMLUnstructuredGridReader> reader;
-  read_quietly(*reader, file, "fluid");
-  FluidData d;
-  d.grid = reader->GetOutput();
-  const std::string fix = "Re-run the case to rewrite its output, or pick another run folder";
-  if (d.grid == nullptr)
-    throw InputError({file.string(), 0}, "", "cannot read the fluid file", fix);
-  const vtkIdType n = d.grid->GetNumberOfPoints();
-  if (n == 0) return d;
-  vtkPointData* pd = d.grid->GetPointData();
-  vtkDataArray* fragment = pd->GetArray("fragment");
-  vtkDataArray* id = pd->GetArray("id");  // absent from files older than the particle ids
-  vtkDataArray* a = field == RenderField::kFragment ? fragment : pd->GetArray(field_array(field));
-  if (a == nullptr || fragment == nullptr)
-    throw InputError(
-        {file.string(), 0}, "",
-        fmt::format("the fluid file has no point array '{}'", a ? "fragment" : field_array(field)),
-        fix);
-  d.particle.resize(static_cast<std::size_t>(n));
-  d.fragment.resize(static_cast<std::size_t>(n));
-  if (field != RenderField::kFragment) d.value.resize(static_cast<std::size_t>(n));
-  for (vtkIdType i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    d.fragment[k] = static_cast<int>(fragment->GetTuple1(i));
-    d.particle[k] = id ? id->GetTuple1(i) >= 0.0 : d.fragment[k] >= 0;
-    if (field == RenderField::kPressure) d.value[k] = a->GetComponent(i, 0);
-    if (field == RenderField::kVelocity) {
-      double m2 = 0.0;
-      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
-        m2 += a->GetComponent(i, c) * a->GetComponent(i, c);
-      d.value[k] = std::sqrt(m2);
-    }
-  }
-  return d;
-}
 
 /// A lookup table of 256 colours over [lo, hi] (continuous_colours).
 vtkSmartPointer<vtkLookupTable> continuous_table(RenderField field, double lo, double hi) {
@@ -340,15 +139,6 @@ void set_colouring(const FluidData& d, RenderField field, double unit) {
   for (std::size_t k = 0; k < d.value.size(); ++k)
     s->SetValue(static_cast<vtkIdType>(k), d.value[k] / unit);
   d.grid->GetPointData()->AddArray(s);
-}
-vtkSmartPointer<vtkPolyData> read_targets(const fs::path& file) {
-  vtkNew<vtkXMLPolyDataReader> reader;
-  read_quietly(*reader, file, "targets");
-  vtkSmartPointer<vtkPolyData> poly = reader->GetOutput();
-  if (poly == nullptr)
-    throw InputError({file.string(), 0}, "", "cannot read the targets file",
-                     "Re-run the case to rewrite its output");
-  return poly;
 }
 
 /// The index of the entry of `series` nearest in time to t, or -1 when series is empty.
