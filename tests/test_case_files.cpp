@@ -31,31 +31,12 @@ constexpr int kMinRows = 5;
 constexpr const char* kHistoryHeader =
     "step,t,dt,particles,elements,fragments,area,kinetic_energy,picard_iterations";
 
-/// Every cases/*.toml, sorted. Strings, not fs::path, which GoogleTest cannot print.
-std::vector<std::string> case_files() {
-  std::vector<std::string> files;
-  const fs::path dir = fs::path(GANNET_SOURCE_DIR) / "cases";
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec))
-    if (entry.is_regular_file() && entry.path().extension() == ".toml")
-      files.push_back(entry.path().string());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-/// A test name from a file name: jet_plate.toml -> jet_plate.
-std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
-  std::string name = fs::path(info.param).stem().string();
-  for (char& c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return name;
-}
-
 using gannet::test::read_text;
 using gannet::test::split;
 
 TEST(CaseFiles, ThereAreCaseFiles) {
-  EXPECT_FALSE(case_files().empty()) << "no *.toml in " << GANNET_SOURCE_DIR << "/cases";
+  EXPECT_FALSE(gannet::test::case_files(fs::path(GANNET_SOURCE_DIR) / "cases").empty())
+      << "no *.toml in " << GANNET_SOURCE_DIR << "/cases";
 }
 
 class CaseFile : public gannet::test::TempDirTest,
@@ -106,6 +87,9 @@ TEST_P(CaseFile, RunsTenStepsWithSoundOutput) {
                             << " steps";
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, CaseFile, ::testing::ValuesIn(case_files()), test_name);
+INSTANTIATE_TEST_SUITE_P(Cases, CaseFile,
+                         ::testing::ValuesIn(gannet::test::case_files(fs::path(GANNET_SOURCE_DIR) /
+                                                                      "cases")),
+                         gannet::test::case_test_name);
 
 }  // namespace

@@ -28,21 +28,6 @@ constexpr int kSteps = 12;
 /// the 5 that iqn_ils reuses.
 constexpr int kCoupledSteps = 20;
 
-std::vector<std::string> case_files() {
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(fs::path(GANNET_SOURCE_DIR) / "cases"))
-    if (e.is_regular_file() && e.path().extension() == ".toml") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
-  std::string name = fs::path(info.param).stem().string();
-  for (char& c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return name;
-}
-
 class Determinism : public gannet::test::TempDirTest,
                     public ::testing::WithParamInterface<std::string> {
  protected:
@@ -82,7 +67,10 @@ TEST_P(Determinism, ACaseRunsToTheSameBytesAgainAndWithOneThread) {
       fmt::format("'{}' --set 'time.end={}'", file.string(), kSteps * *def.time.dt));
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, Determinism, ::testing::ValuesIn(case_files()), test_name);
+INSTANTIATE_TEST_SUITE_P(Cases, Determinism,
+                         ::testing::ValuesIn(gannet::test::case_files(fs::path(GANNET_SOURCE_DIR) /
+                                                                      "cases")),
+                         gannet::test::case_test_name);
 
 class SchemeDeterminism : public Determinism {};
 

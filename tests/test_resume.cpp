@@ -28,21 +28,6 @@ constexpr int kSteps = 12;
 constexpr int kStopAfter = 9;
 constexpr int kKillAfter = 11;  // the periodic checkpoints are at t = 2 dt, 4 dt, ..., 10 dt
 
-std::vector<std::string> case_files() {
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(fs::path(GANNET_SOURCE_DIR) / "cases"))
-    if (e.is_regular_file() && e.path().extension() == ".toml") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
-  std::string name = fs::path(info.param).stem().string();
-  for (char& c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return name;
-}
-
 /// Every file of a run folder that must match, relative to it: the CSVs, the .pvd series, the
 /// frames and the profiles.
 std::vector<std::string> compared_files(const fs::path& run) {
@@ -126,7 +111,10 @@ TEST_P(Resume, AStoppedAndAKilledRunResumeToTheSameBytes) {
   EXPECT_TRUE(gannet::test::contains(done.output, "is complete"));
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, Resume, ::testing::ValuesIn(case_files()), test_name);
+INSTANTIATE_TEST_SUITE_P(Cases, Resume,
+                         ::testing::ValuesIn(gannet::test::case_files(fs::path(GANNET_SOURCE_DIR) /
+                                                                      "cases")),
+                         gannet::test::case_test_name);
 
 }  // namespace
 

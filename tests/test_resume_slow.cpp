@@ -56,8 +56,8 @@ INSTANTIATE_TEST_SUITE_P(Coupled, ResumeLong,
                          ::testing::Values(LongRun{"bird_flap.toml", 0.0012, 2e-4, 45},
                                            LongRun{"bird_panel.toml", 0.0008, 2e-4, 35},
                                            LongRun{"gate_dam_break.toml", 0.03, 0.005, 130}),
-                         [](const ::testing::TestParamInfo<LongRun>& info) {
-                           return fs::path(info.param.file).stem().string();
+                         [](const ::testing::TestParamInfo<LongRun>& run) {
+                           return fs::path(run.param.file).stem().string();
                          });
 
 }  // namespace

@@ -12,6 +12,12 @@ namespace gannet::test {
 
 namespace fs = std::filesystem;
 
+/// Every *.toml of the folder `cases`, sorted: the parameters of the tests run on every case.
+/// Strings, not fs::path, which GoogleTest cannot print.
+std::vector<std::string> case_files(const fs::path& cases);
+/// A test name from a case file's name: .../jet_plate.toml -> jet_plate.
+std::string case_test_name(const ::testing::TestParamInfo<std::string>& info);
+
 /// `text` with its line n (1-based) replaced by `line` (which may hold several lines).
 std::string with_line(const std::string& text, int n, const std::string& line);
 /// `text` without its lines first to last (1-based, both included).
