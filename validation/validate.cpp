@@ -189,10 +189,11 @@ int validate(const ValidateOptions& options) {
     // The jet and the birds mirrored: their bodies are on the axis of symmetric plates, so the
     // mirrored case resolves to the case itself, and the plan runs it once.
     const auto mirror = [&](std::size_t given) {
-      const Run& g = plan.runs[given];
+      const Run& g = plan.runs[given];  // copied from before add() may grow plan.runs
+      const std::string name = g.name + "_mirrored", case_name = g.case_name;
       std::vector<std::string> o = g.overrides;
       for (std::string& m : mirror_overrides(g.def)) o.push_back(std::move(m));
-      mirrored_cases.emplace_back(given, plan.add(g.name + "_mirrored", g.case_name, o));
+      mirrored_cases.emplace_back(given, plan.add(name, case_name, o));
     };
     mirror(add_jet(plan, {.u0 = kProfileSpeed}));
     if (!options.quick)
