@@ -38,6 +38,8 @@ std::size_t segment_of(std::span<const double> t, double tq) {
   return i == 0 ? 0 : std::min(i - 1, t.size() - 2);
 }
 
+}  // namespace
+
 void check_window(std::span<const double> t, double a, double b, const char* what) {
   if (t.empty() || !(a >= t.front()) || !(b <= t.back()) || !(a <= b))
     throw std::domain_error(
@@ -46,8 +48,6 @@ void check_window(std::span<const double> t, double a, double b, const char* wha
                                 "[{:.6g}, {:.6g}]",
                                 what, a, b, t.front(), t.back()));
 }
-
-}  // namespace
 
 double parse_csv_number(const std::string& f, const std::string& source, int line,
                         std::string_view column) {

@@ -63,6 +63,9 @@ double integrate(std::span<const double> t, std::span<const double> y, double a,
 /// are longer (after a retry at dt/2). Throws std::invalid_argument when the sizes differ.
 double step_integral(std::span<const double> t, std::span<const double> y);
 
+/// Throws std::domain_error, naming `what`, unless [a, b] is a window inside the samples t.
+void check_window(std::span<const double> t, double a, double b, const char* what);
+
 /// The time-weighted mean of y over [a, b], a < b: integrate(t, y, a, b) / (b - a).
 double time_mean(std::span<const double> t, std::span<const double> y, double a, double b);
 

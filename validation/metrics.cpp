@@ -9,18 +9,7 @@
 
 namespace gannet::validation {
 
-namespace {
-
-void check_window(std::span<const double> t, double a, double b, const char* what) {
-  if (t.empty() || !(a >= t.front()) || !(b <= t.back()) || !(a <= b))
-    throw std::domain_error(
-        t.empty() ? fmt::format("{}: no samples", what)
-                  : fmt::format("{}: the window [{:.6g}, {:.6g}] is not inside the samples "
-                                "[{:.6g}, {:.6g}]",
-                                what, a, b, t.front(), t.back()));
-}
-
-}  // namespace
+using postproc::check_window;
 
 double rms_difference(std::span<const double> ta, std::span<const double> ya, double start_a,
                       std::span<const double> tb, std::span<const double> yb, double start_b,
