@@ -57,14 +57,24 @@ void make_folder(const fs::path& dir) {
 }  // namespace
 
 RunOutput::RunOutput(const CaseDef& def, const coupling::Simulation& sim, fs::path dir)
-    : def_(def), sim_(sim), dir_(std::move(dir)), history_(history_columns(def, sim)) {
-  make_folder(dir_ / "vtk");
-  make_folder(dir_ / "profiles");
+    : def_(def),
+      sim_(sim),
+      dir_(std::move(dir)),
+      history_(history_columns(def, sim)),
+      writes_(!dir_.empty()) {
+  if (writes_) {
+    make_folder(dir_ / "vtk");
+    make_folder(dir_ / "profiles");
+  }
   resolve_probes();
   next_frame_ = def_.output.vtk_interval;
 }
 
 void RunOutput::start() {
+  if (!writes_) {
+    record(coupling::StepReport{});
+    return;
+  }
   history_file_.create(dir_ / "history.csv", history_.header_line());
   fragments_file_.create(dir_ / "fragments.csv", "t,id,particles,area,cx,cy,vx,vy\n");
   record(coupling::StepReport{});
@@ -146,7 +156,7 @@ void RunOutput::record(const coupling::StepReport& r) {
       row.push_back(front.x), row.push_back(front.y);
       continue;
     }
-    while (probe.next_time < probe.def->times.size() &&
+    while (writes_ && probe.next_time < probe.def->times.size() &&
            sim_.time() >= probe.def->times[probe.next_time] - 0.5 * dt)
       write_profile(probe, probe.def->times[probe.next_time++]);
   }
@@ -160,7 +170,9 @@ void RunOutput::record(const coupling::StepReport& r) {
   penetrations_ += r.penetrations;
   retries_ += r.retries;
   linear_fallbacks_ += r.fluid.linear_fallbacks;
-  history_file_.append(history_.format_row(row));
+  const std::string line = history_.format_row(row);  // refuses a value that is not finite
+  if (writes_) history_file_.append(line);
+  if (keep_rows_) history_.add_row(row);
 }
 
 bool RunOutput::frame_due(const coupling::StepReport& r, bool last) {
@@ -177,6 +189,7 @@ bool RunOutput::frame_due(const coupling::StepReport& r, bool last) {
 }
 
 void RunOutput::write_frame() {
+  if (!writes_) return;
   const auto& fluid = sim_.fluid();
   const auto& P = fluid.particles();
   const auto& mesh = fluid.mesh();

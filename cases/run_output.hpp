@@ -38,7 +38,13 @@ static_assert(serial::field_count<ResolvedProbe>() == 6,
 class RunOutput {
  public:
   /// Creates dir/vtk and dir/profiles, and resolves the case's probes on the built simulation.
+  /// An empty dir writes nothing: the rows are only kept in memory, when keep_rows() asks.
   RunOutput(const CaseDef& def, const coupling::Simulation& sim, std::filesystem::path dir);
+
+  /// Keeps history.csv's rows in memory as well, from the next record() on (rows()).
+  void keep_rows(bool keep) { keep_rows_ = keep; }
+  /// The rows kept so far, under history.csv's columns.
+  const postproc::History& rows() const { return history_; }
 
   /// A new run: the files from their headers, row 0 and frame 0 of the initial state.
   void start();
@@ -92,7 +98,9 @@ class RunOutput {
   const CaseDef& def_;
   const coupling::Simulation& sim_;
   std::filesystem::path dir_;
-  postproc::History history_;  ///< the columns; the rows go to history_file_
+  postproc::History history_;  ///< the columns, and the rows when keep_rows_
+  bool writes_ = true;         ///< dir_ is not empty: the files are written
+  bool keep_rows_ = false;     ///< the rows are added to history_
   AppendFile history_file_, fragments_file_;
   postproc::PvdSeries fluid_series_, target_series_;
   std::vector<ResolvedProbe> probes_;

@@ -4,11 +4,14 @@
 // run from its last checkpoint (README, "Restart").
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "cases/case_def.hpp"
 #include "coupling/simulation.hpp"
+#include "postproc/history.hpp"
+#include "structure/target.hpp"
 
 namespace gannet::cases {
 
@@ -24,6 +27,58 @@ struct RunControl {
 
 /// The columns of history.csv for the case and its built simulation (README, "The outputs").
 std::vector<std::string> history_columns(const CaseDef& def, const coupling::Simulation& sim);
+
+/// A run of a resolved case that its caller steps (the Python module) or runs to its end
+/// (run_case, resume_run). It writes what `gannet run --out DIR` writes, or nothing.
+class Run {
+ public:
+  struct Options {
+    /// The run's folder, taken over (prepare_run_folder) and locked while the Run lives; empty:
+    /// nothing is written (no files, frames or checkpoints).
+    std::filesystem::path out_dir;
+    /// Targets built by the caller (a Python target), after the case's, in order. A run with
+    /// any cannot be resumed from the command line, whose case file does not hold them.
+    std::vector<std::unique_ptr<structure::Target>> extra_targets;
+    /// Keeps history.csv's rows in memory as well (history()).
+    bool keep_history = false;
+    /// The progress line on stderr, when the case asks for it (output.progress).
+    bool progress = true;
+    RunControl control;
+  };
+  /// Builds the simulation and its initial mesh; with an out_dir, writes case.resolved.toml,
+  /// row 0 of history.csv and frame 0. Throws InputError when out_dir is unusable,
+  /// EnvironmentError when writing fails.
+  Run(const CaseDef& def, Options options);
+  /// Resumes the run in `run_dir` (resume_run).
+  static std::unique_ptr<Run> resume(const std::filesystem::path& run_dir,
+                                     const RunControl& control = {});
+  ~Run();
+  Run(const Run&) = delete;
+  Run& operator=(const Run&) = delete;
+
+  /// True while the end time is not reached.
+  bool ongoing() const;
+  /// One accepted step and its outputs: the history row, a frame when one is due, a checkpoint
+  /// when one is due. After the last step, the run ends as `gannet run` ends it: the last
+  /// checkpoint, the render the case asks for and the closing line. Throws NumericalError
+  /// after writing the last good state. @pre ongoing().
+  coupling::StepReport step();
+  /// To the end, as `gannet run`: SIGINT and SIGTERM stop it with a checkpoint. Returns
+  /// kExitSuccess, kExitNumerical (the last good state written), kExitInterrupted or
+  /// kExitTerminated.
+  int run();
+
+  const CaseDef& def() const;
+  const coupling::Simulation& simulation() const;
+  /// The rows of history.csv so far. @pre Options::keep_history.
+  const postproc::History& history() const;
+
+  struct Impl;
+
+ private:
+  explicit Run(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Runs `def` (resolved by resolve_case) into `out_dir`, which it takes over
 /// (prepare_run_folder). Returns kExitSuccess; kExitNumerical after writing the last good state;

@@ -231,7 +231,8 @@ std::unique_ptr<structure::Target> build_target(const TargetDef& t) {
   return type->build(t.def);
 }
 
-std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
+std::unique_ptr<coupling::Simulation> build_simulation(
+    const CaseDef& def, std::vector<std::unique_ptr<structure::Target>> extra) {
   const double h = def.fluid.spacing;
   fluid::Particles particles;
   for (const auto& body : def.bodies) {
@@ -241,6 +242,7 @@ std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def) {
   }
   std::vector<std::unique_ptr<structure::Target>> targets;
   for (const auto& t : def.targets) targets.push_back(build_target(t));
+  for (auto& t : extra) targets.push_back(std::move(t));
   coupling::CouplingDef coupling;
   const auto scheme = coupling::scheme_from_name(def.coupling.scheme);
   if (!scheme)

@@ -3,6 +3,7 @@
 // Also the exact geometry of the body shapes (BodyDef::shape), used by resolve_case().
 
 #include <memory>
+#include <vector>
 
 #include "cases/case_def.hpp"
 #include "common/vec2.hpp"
@@ -41,7 +42,9 @@ bool body_contains(const BodyDef& body, Vec2 p, double tol = 0.0);
 /// unknown type or a definition its type's check() rejects.
 std::unique_ptr<structure::Target> build_target(const TargetDef& t);
 
-/// Builds the simulation of a resolved case. @pre def was resolved by resolve_case().
-std::unique_ptr<coupling::Simulation> build_simulation(const CaseDef& def);
+/// Builds the simulation of a resolved case, with `extra` targets after the case's (built by the
+/// caller: a Python target). @pre def was resolved by resolve_case().
+std::unique_ptr<coupling::Simulation> build_simulation(
+    const CaseDef& def, std::vector<std::unique_ptr<structure::Target>> extra = {});
 
 }  // namespace gannet::cases
