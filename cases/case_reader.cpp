@@ -64,6 +64,12 @@ std::string quoted_word(const Words<E>& words, E value) {
   return "\"\"";  // unreachable: every value has its word
 }
 
+std::vector<std::string_view> target_type_names() {
+  std::vector<std::string_view> types;
+  for (const RegisteredTarget& t : target_types()) types.push_back(t.name);
+  return types;
+}
+
 /// The tables of a case file and their keys; a [[target]] takes the keys of every registered
 /// type (each type then refuses the keys that are not its own).
 std::vector<TableSchema> schema() {
@@ -72,7 +78,7 @@ std::vector<TableSchema> schema() {
     for (const std::string& key : t.keys)
       if (std::find(target_keys.begin(), target_keys.end(), key) == target_keys.end())
         target_keys.push_back(key);
-  return {
+  std::vector<TableSchema> tables{
       {"case", false, {"name", "description"}},
       {"fluid",
        false,
@@ -92,6 +98,9 @@ std::vector<TableSchema> schema() {
       {"target", true, std::move(target_keys)},
       {"probe", true, {"name", "type", "target", "at", "times"}},
   };
+  for (TableSchema& t : tables)
+    if (t.name == "target") t.first_key = "type", t.choices = target_type_names();
+  return tables;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -321,8 +330,7 @@ class Reader {
   /// structure's own check of the definition, each problem at the key it names.
   void read_targets(const CaseDocument& doc, CaseDef& def) const {
     const TargetContext context{def.fluid.spacing, def.fluid.gravity};
-    std::vector<std::string_view> types;
-    for (const RegisteredTarget& t : target_types()) types.push_back(t.name);
+    const std::vector<std::string_view> types = target_type_names();
     for (const Scope& s : doc.elements(table("target"))) {
       TargetDef t;
       t.where = s.where();

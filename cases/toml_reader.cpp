@@ -550,6 +550,7 @@ std::vector<Scope> CaseDocument::elements(const TableSchema& schema) const {
                             it->second),
                 fmt::format("Give each [[{}]] a unique name", schema.name));
     s.header_ = fmt::format("[[{}]] '{}'", schema.name, s.name_);
+    if (!schema.first_key.empty()) s.choice(schema.first_key, std::nullopt, schema.choices);
     check_keys(source_, *s.nodes_->table, s.prefix_, schema);
     scopes.push_back(std::move(s));
   }

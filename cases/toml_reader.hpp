@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "common/error.hpp"
@@ -34,9 +35,16 @@ inline constexpr Range kUnitClosed{0.0, 1.0, false, false};
 
 /// The tables a case file may hold and their keys: anything else is an error.
 struct TableSchema {
+  TableSchema(std::string name_, bool is_array_, std::vector<std::string> keys_)
+      : name(std::move(name_)), is_array(is_array_), keys(std::move(keys_)) {}
   std::string name;               ///< "fluid", "target"
   bool is_array = false;          ///< [[name]], addressed by --set name.<element name>.<key>
   std::vector<std::string> keys;  ///< every key it may hold
+  /// An element's key whose value is one of `choices`, checked before the element's other keys
+  /// (a [[target]]'s type: a type gannet lacks is named before the keys only it would take);
+  /// empty: none.
+  std::string first_key;
+  std::vector<std::string_view> choices;
   /// "[fluid]" or "[[target]]".
   std::string header() const;
   bool has_key(std::string_view key) const;
