@@ -13,7 +13,17 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries go into the Python module (a shared object) as well as into the programs. Calls
+# between gannet's own functions are not interposed, so they stay as fast as without -fPIC.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+# Where `cmake --install` puts each part (README, "Install"): bin/, lib/, include/gannet/,
+# share/gannet/, and the package files in lib/cmake/gannet/.
+include(GNUInstallDirs)
+# The program is build/bin/gannet, its data files build/share/gannet/ (common/version.hpp,
+# data_dir): the same layout as an install, so that both find them from the program's path.
+set(GANNET_BIN_DIR ${PROJECT_BINARY_DIR}/bin)
 
 include(GannetDependencies)
 
@@ -35,6 +45,9 @@ if(GANNET_SANITIZE)
   target_link_options(gannet_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(GANNET_BUILD_TESTS)
+  enable_testing()
+endif()
 add_subdirectory(common)
 add_subdirectory(fluid)
 add_subdirectory(structure)
@@ -42,9 +55,10 @@ add_subdirectory(coupling)
 add_subdirectory(postproc)
 add_subdirectory(cases)
 add_subdirectory(validation)
+add_subdirectory(cli)
+include(GannetInstall)
 
 if(GANNET_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(GANNET_BUILD_BENCH)

@@ -1,6 +1,5 @@
 # gannet_cases: the case files (TOML), the scenario builder and the gannet command line.
 file(GLOB GANNET_CASES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM GANNET_CASES_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 
 # The target types of the case format: one registration file each in targets/, whose
 # register_<file name>() the generated builtin_targets.cpp calls, in file-name order. Adding a
@@ -25,10 +24,7 @@ get_filename_component(GANNET_DEFAULT_CASE_NAME ${GANNET_DEFAULT_CASE} NAME)
 configure_file(default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cases/default_case.hpp @ONLY)
 
 add_library(gannet_cases STATIC ${GANNET_CASES_SOURCES})
-target_include_directories(gannet_cases PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(gannet_cases PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 target_link_libraries(gannet_cases PUBLIC gannet_coupling gannet_postproc tomlplusplus::tomlplusplus
   PRIVATE gannet_warnings)
 
-# The gannet program: run, render, and validate (gannet_validation, validation/CMakeLists.txt).
-add_executable(gannet main.cpp)
-target_link_libraries(gannet PRIVATE gannet_cases gannet_validation CLI11::CLI11 gannet_warnings)

@@ -1,7 +1,10 @@
 add_library(gannet_common STATIC error.cpp atomic_file.cpp append_file.cpp stop_signal.cpp
   subprocess.cpp jobs.cpp version.cpp)
-target_include_directories(gannet_common PUBLIC ${PROJECT_SOURCE_DIR}
+target_include_directories(gannet_common
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gannet>
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The headers need C++20, in gannet and in a project that uses the installed package.
+target_compile_features(gannet_common PUBLIC cxx_std_20)
 target_link_libraries(gannet_common PUBLIC fmt::fmt PRIVATE gannet_warnings)
 target_compile_definitions(gannet_common PRIVATE GANNET_VERSION="${PROJECT_VERSION}")
 

@@ -1,7 +1,8 @@
 #pragma once
 // What gannet was built from: its version and git commit, for `gannet --version`, the runs'
-// case.resolved.toml and `gannet validate`'s report.
+// case.resolved.toml and `gannet validate`'s report; and where its data files are.
 
+#include <filesystem>
 #include <string>
 
 namespace gannet {
@@ -14,5 +15,10 @@ const char* git_commit();
 bool git_local_changes();
 /// "gannet 0.1.0, commit 3253afa8..." and ", with local changes" when git_local_changes().
 std::string version_line();
+/// The folder of gannet's data files (the plot scripts): share/gannet beside the program's bin/,
+/// found from the running program (/proc/self/exe), in the build tree (build/bin, build/share)
+/// as in an install (PREFIX/bin, PREFIX/share). Not a path fixed at build time: a program copied
+/// elsewhere looks beside itself.
+std::filesystem::path data_dir();
 
 }  // namespace gannet

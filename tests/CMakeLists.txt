@@ -50,3 +50,11 @@ endif()
 if(TARGET test_case_fragment_ids)
   target_link_libraries(test_case_fragment_ids PRIVATE VTK::IOXML VTK::CommonDataModel)
 endif()
+
+# The installed package and a target type built outside the tree against it (tests/check_install.sh).
+# Not under the sanitizers: the example is built without them.
+if(NOT GANNET_SANITIZE)
+  add_test(NAME Install.PackageAndOutOfTreeTarget
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Install.PackageAndOutOfTreeTarget PROPERTIES LABELS install TIMEOUT 600)
+endif()

@@ -1,14 +1,15 @@
 # gannet_validation: `gannet validate`, its run plan, child processes, studies, report and plots.
 # It reads and resolves case files (gannet_cases) to plan its runs. Only the gannet program
-# (cases/main.cpp) and tests/test_validate.cpp link it.
+# (the command line, cli/) and tests/test_validate.cpp link it.
 file(GLOB GANNET_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(gannet_validation STATIC ${GANNET_VALIDATION_SOURCES})
-target_include_directories(gannet_validation PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(gannet_validation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 target_link_libraries(gannet_validation PUBLIC gannet_cases PRIVATE gannet_warnings)
 
 # The cases it runs and the planar-jet, gate-tip and dam-break references it compares
 # with are compiled in, like the default case, so that it runs from any folder. Its plot scripts
-# stay in the source tree (validation/plots/; GANNET_PLOTS_DIR overrides at run time). The git
+# are data files: copied to share/gannet/plots beside the program's bin/ in the build tree and in
+# an install, where the program finds them from its own path (GANNET_PLOTS_DIR overrides). The git
 # commit for its report is common/version.hpp's.
 set(GANNET_VALIDATE_INPUTS ${PROJECT_SOURCE_DIR}/cases/jet_plate.toml
   ${PROJECT_SOURCE_DIR}/cases/bird_plate_hemi.toml
@@ -31,5 +32,17 @@ file(READ ${PROJECT_SOURCE_DIR}/cases/dam_break.toml GANNET_VALIDATE_DAM_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/martin_moyce1952_dam_break.csv GANNET_VALIDATE_DAM_REFERENCE_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv GANNET_VALIDATE_PROFILE_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv GANNET_VALIDATE_GATE_TIP_TEXT)
-set(GANNET_VALIDATE_PLOTS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/plots)
 configure_file(build.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/validation/build.hpp @ONLY)
+
+# The plot scripts beside the program in the build tree, as an install lays them out.
+file(GLOB GANNET_PLOT_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plots/*.py)
+set(GANNET_PLOT_COPIES "")
+foreach(script IN LISTS GANNET_PLOT_SCRIPTS)
+  get_filename_component(name ${script} NAME)
+  set(copy ${PROJECT_BINARY_DIR}/share/gannet/plots/${name})
+  add_custom_command(OUTPUT ${copy} COMMAND ${CMAKE_COMMAND} -E copy ${script} ${copy}
+    DEPENDS ${script} VERBATIM)
+  list(APPEND GANNET_PLOT_COPIES ${copy})
+endforeach()
+add_custom_target(gannet_plot_scripts ALL DEPENDS ${GANNET_PLOT_COPIES})
+install(FILES ${GANNET_PLOT_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/gannet/plots)

@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "common/jobs.hpp"
+#include "common/version.hpp"
 #include "validation/build.hpp"
 #include "validation/format.hpp"
 
@@ -36,10 +37,7 @@ JobResult logged_run(const std::string& program, const std::vector<std::string>&
 
 fs::path plots_dir() {
   if (const char* env = std::getenv("GANNET_PLOTS_DIR"); env && *env) return env;
-  if (fs::is_directory(kPlotsSourceDir)) return kPlotsSourceDir;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path(kPlotsSourceDir) : exe.parent_path() / ".." / ".." / "validation" / "plots";
+  return data_dir() / "plots";
 }
 
 Plotter find_plotter(const fs::path& log) {
@@ -47,8 +45,8 @@ Plotter find_plotter(const fs::path& log) {
   p.scripts = plots_dir();
   if (!fs::is_regular_file(p.scripts / "gannet_plot.py")) {
     p.note = fmt::format(
-        "**skipped**: the plot scripts are not in {} (set GANNET_PLOTS_DIR to "
-        "the folder validation/plots of the source tree)",
+        "**skipped**: the plot scripts are not in {}, beside the program (set "
+        "GANNET_PLOTS_DIR to the folder validation/plots of the source tree)",
         p.scripts.string());
     return p;
   }

@@ -1,5 +1,8 @@
-// The gannet command line. Each subcommand is a pair: setup_<name> declares its options, and
-// <name>_command runs it. main dispatches and maps every error to an exit code (docs/design.md).
+// The gannet command line (cli.hpp). Each subcommand is a pair: setup_<name> declares its
+// options, and <name>_command runs it. cli::main dispatches and maps every error to an exit code
+// (docs/design.md).
+
+#include "cli/cli.hpp"
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -361,11 +364,14 @@ int sweep_command(const SweepCliOptions& opt) {
 
 }  // namespace
 
+namespace gannet::cli {
+
 int main(int argc, char** argv) {
   CLI::App app{
       "gannet: PFEM simulation of soft bodies (a bird, modelled as water) striking "
       "aircraft structures, in 2D"};
-  app.set_version_flag("--version", version_line());
+  app.set_version_flag(
+      "--version", version_line() + "\ndata files (the plot scripts): " + data_dir().string());
   app.require_subcommand(1);
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return fmt::format("gannet: error: {}\nRun with --help for more information.\n", e.what());
@@ -422,3 +428,5 @@ int main(int argc, char** argv) {
     return kExitFailure;
   }
 }
+
+}  // namespace gannet::cli
