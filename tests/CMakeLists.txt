@@ -53,7 +53,7 @@ endif()
 
 # The installed package and a target type built outside the tree against it (tests/check_install.sh).
 # Not under the sanitizers: the example is built without them.
-if(NOT GANNET_SANITIZE)
+if(NOT GANNET_SANITIZE AND GANNET_BUILD_PYTHON)
   add_test(NAME Install.PackageAndOutOfTreeTarget
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(Install.PackageAndOutOfTreeTarget PROPERTIES LABELS install TIMEOUT 600)
