@@ -36,6 +36,9 @@ using Words = std::vector<std::pair<std::string_view, E>>;
 const Words<fluid::WallCondition> kWallWords{{"no_slip", fluid::WallCondition::no_slip},
                                              {"no_slip_nodal", fluid::WallCondition::no_slip_nodal},
                                              {"free_slip", fluid::WallCondition::free_slip}};
+const Words<fluid::FluidModel> kModelWords{
+    {"incompressible", fluid::FluidModel::incompressible},
+    {"weakly_compressible", fluid::FluidModel::weakly_compressible}};
 const Words<fluid::PspgTau> kTauWords{{"paper", fluid::PspgTau::paper},
                                       {"tezduyar", fluid::PspgTau::tezduyar}};
 const Words<fluid::LinearSolverKind> kSolverWords{{"umfpack", fluid::LinearSolverKind::umfpack},
@@ -83,7 +86,8 @@ std::vector<TableSchema> schema() {
       {"fluid",
        false,
        {"density", "viscosity", "gravity", "spacing", "alpha", "omega", "gamma", "contact_distance",
-        "initial_contact_distance", "mass_correction", "scaling_velocity", "wall_condition"}},
+        "initial_contact_distance", "mass_correction", "scaling_velocity", "wall_condition",
+        "model", "sound_speed", "tait_exponent"}},
       {"solver", false, {"picard_tolerance", "picard_max_iterations", "linear_solver", "pspg_tau"}},
       {"time", false, {"dt", "end", "max_retries", "hold_steps"}},
       {"domain", false, {"box"}},
@@ -153,7 +157,12 @@ class Reader {
 
   void read_fluid(const Scope& s, CaseDef& def) const {
     fluid::FluidDef& f = def.fluid;
+    f.model = read_word(s, "model", kModelWords, fluid::FluidModel::incompressible);
+    const bool compressible = f.model == fluid::FluidModel::weakly_compressible;
     f.density = s.number("density", f.density, kPositive, "kg/m^3", "1000.0");
+    f.sound_speed = s.number("sound_speed", f.sound_speed, kPositive, "m/s", "1483.0");
+    f.tait_exponent = s.number("tait_exponent", f.tait_exponent, Range{1.0, 100.0, false, false},
+                               "", "7.15");
     f.viscosity = s.number("viscosity", f.viscosity, kPositive, "Pa s", "1.0e-3");
     f.gravity = s.vec2("gravity", f.gravity, "m/s^2", "[0.0, -9.81]");
     f.spacing = s.number("spacing", std::nullopt, kPositive, "m", "1.0e-3");
@@ -181,7 +190,16 @@ class Reader {
                        fmt::format("must be {} (below alpha = {}), not {}", below_alpha.describe(),
                                    f.alpha, f.initial_contact_distance),
                        "Set initial_contact_distance below alpha, e.g. 0.7 with alpha = 1.2");
-    f.mass_correction = s.number("mass_correction", f.mass_correction, kUnitClosed, "", "0.2");
+    // The weakly compressible fluid's area follows its pressure: no correction by default.
+    f.mass_correction = s.number("mass_correction", compressible ? 0.0 : f.mass_correction,
+                                 kUnitClosed, "", "0.2");
+    if (compressible && f.mass_correction != 0.0)
+      s.fail_at("mass_correction",
+                fmt::format("must be 0 with model = \"weakly_compressible\", not {}: that "
+                            "fluid's area changes with its pressure, and the correction would "
+                            "undo the compression",
+                            f.mass_correction),
+                "Remove mass_correction, or set it to 0");
     const std::optional<double> u = s.number_or_auto("scaling_velocity", kPositive, "m/s", "10.0");
     def.scaling_velocity_auto = !u.has_value();
     f.scaling_velocity = u.value_or(0.0);
@@ -191,7 +209,12 @@ class Reader {
   void read_solver(const Scope& s, fluid::FluidDef& f) const {
     f.picard_tolerance = s.number("picard_tolerance", f.picard_tolerance, kUnitOpen, "", "1.0e-6");
     f.picard_max_iterations = s.integer("picard_max_iterations", f.picard_max_iterations, 1, "10");
-    f.pspg_tau = read_word(s, "pspg_tau", kTauWords, fluid::PspgTau::paper);
+    // The weakly compressible fluid's steps are acoustic (dt ~ h / c0): the paper's tau, h/(2U),
+    // is then tens of steps, and its pressure diffusion smears the shock and fails the step.
+    f.pspg_tau = read_word(s, "pspg_tau", kTauWords,
+                           f.model == fluid::FluidModel::weakly_compressible
+                               ? fluid::PspgTau::tezduyar
+                               : fluid::PspgTau::paper);
     f.linear_solver = read_word(s, "linear_solver", kSolverWords, fluid::LinearSolverKind::fgmres);
   }
 
@@ -469,7 +492,10 @@ std::string to_toml(const CaseDef& def) {
   w.line("name", toml_quoted(def.name));
   if (!def.description.empty()) w.line("description", toml_quoted(def.description));
   w.table("[fluid]");
+  w.line("model", quoted_word(kModelWords, f.model), "incompressible or weakly_compressible");
   w.line("density", toml_number(f.density), "kg/m^3");
+  w.line("sound_speed", toml_number(f.sound_speed), "m/s, weakly compressible");
+  w.line("tait_exponent", toml_number(f.tait_exponent), "weakly compressible");
   w.line("viscosity", toml_number(f.viscosity), "Pa s");
   w.line("gravity", toml_vec(f.gravity), "m/s^2");
   w.line("spacing", toml_number(f.spacing), "h, m");

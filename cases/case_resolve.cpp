@@ -151,6 +151,11 @@ CaseDef resolve_case(CaseDef def) {
       throw InputError(file, "time.dt", "is \"auto\" (h / (3 u0)), but no body moves",
                        "Set [time] dt in s, e.g. dt = 1.0e-4");
     def.time.dt = def.fluid.spacing / (3.0 * u0);
+    // The weakly compressible fluid: the shock, at c0 + 2 u0 (Tait's water: U = c0 + k u0,
+    // k = 2), crosses half a spacing per step, so that it is resolved.
+    if (def.fluid.model == fluid::FluidModel::weakly_compressible)
+      def.time.dt = std::min(*def.time.dt,
+                             0.5 * def.fluid.spacing / (def.fluid.sound_speed + 2.0 * u0));
   }
   if (!def.time.end) {
     if (u0 == 0.0)

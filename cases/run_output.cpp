@@ -44,6 +44,7 @@ std::vector<std::string> history_columns(const CaseDef& def, const coupling::Sim
   c.push_back("coupling_residual");
   c.push_back("momentum_x"), c.push_back("momentum_y");
   c.push_back("reference_volume");
+  if (def.fluid.model == fluid::FluidModel::weakly_compressible) c.push_back("mass");
   return c;
 }
 
@@ -167,6 +168,7 @@ void RunOutput::record(const coupling::StepReport& r) {
   const Vec2 momentum = fluid.momentum();
   row.push_back(momentum.x), row.push_back(momentum.y);
   row.push_back(fluid.reference_volume());
+  if (def_.fluid.model == fluid::FluidModel::weakly_compressible) row.push_back(fluid.mass());
   penetrations_ += r.penetrations;
   retries_ += r.retries;
   linear_fallbacks_ += r.fluid.linear_fallbacks;

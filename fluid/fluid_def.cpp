@@ -33,6 +33,13 @@ std::string check(const FluidDef& d) {
   if (!std::isfinite(d.gravity.x) || !std::isfinite(d.gravity.y)) return "gravity must be finite";
   if (!(d.nominal_dt >= 0.0) || !std::isfinite(d.nominal_dt))
     return fmt::format("nominal_dt must be >= 0 s, not {}", d.nominal_dt);
+  if (!positive(d.sound_speed))
+    return fmt::format("sound_speed must be > 0 m/s, not {}", d.sound_speed);
+  if (!(d.tait_exponent >= 1.0) || !std::isfinite(d.tait_exponent))
+    return fmt::format("tait_exponent must be >= 1, not {}", d.tait_exponent);
+  if (d.model == FluidModel::weakly_compressible && d.mass_correction != 0.0)
+    return "mass_correction must be 0 with the weakly compressible model: its area changes with "
+           "its pressure, and the correction would undo the compression";
   return {};
 }
 

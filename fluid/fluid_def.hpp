@@ -31,8 +31,15 @@ enum class PspgTau {
   tezduyar,  ///< tau = ((2/dt)^2 + (2 U/h_e)^2 + (4 nu/h_e^2)^2)^(-1/2), Tezduyar and Shakib
 };
 
+/// The fluid's constitutive model.
+enum class FluidModel {
+  incompressible,       ///< div u = 0 (Cerquaglia et al. 2017)
+  weakly_compressible,  ///< Tait's equation of state (fluid/eos.hpp): the shock of an impact
+};
+
 struct FluidDef {
-  double density = 1000.0;    ///< rho, kg/m^3 (> 0)
+  FluidModel model = FluidModel::incompressible;
+  double density = 1000.0;    ///< rho, kg/m^3 (> 0); weakly compressible: rho0, at p = 0
   double viscosity = 1.0e-3;  ///< mu, Pa s (> 0)
   Vec2 gravity{0.0, 0.0};     ///< body force per unit mass, m/s^2
   double spacing = 0.0;       ///< h, the particle spacing, m (> 0, required)
@@ -61,6 +68,8 @@ struct FluidDef {
   /// at the nominal step's rate, so that its pressure does not grow as 1/dt.
   double nominal_dt = 0.0;
   Box domain{{-1.0, -1.0}, {1.0, 1.0}};  ///< particles leaving this box are removed, m
+  double sound_speed = 1483.0;   ///< weakly compressible: c0 at p = 0, m/s (> 0); water at 20 C
+  double tait_exponent = 7.15;   ///< weakly compressible: Tait's gamma (>= 1); water
 };
 
 /// Returns an empty string when def is physically meaningful, otherwise what is wrong with it.

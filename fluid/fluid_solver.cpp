@@ -1,12 +1,14 @@
 #include "fluid/fluid_solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 
 #include "common/error.hpp"
+#include "fluid/eos.hpp"
 #include "fluid/free_slip.hpp"
 #include "fluid/linear_solver.hpp"
 #include "fluid/momentum.hpp"
@@ -124,14 +126,49 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
           ? boundary_layer_friction(mesh, P, walls, tangents, next.wall_wet_time, def_, dt)
           : WallFriction{};
   Eigen::VectorXd sol = dofs.to_vector(it.ux, it.uy, p_start);
+  // The weakly compressible fluid: each node's density at t^n, from its pressure then.
+  const bool compressible = def_.model == FluidModel::weakly_compressible;
+  const Tait tait = Tait::of(def_);
+  if (compressible) {
+    // A sliding wall node is passed by the fluid: its state at t^n is that of the fluid that
+    // reaches it, from upstream, as its velocity is (add_departure_slip).
+    if (slip) {
+      const std::vector<double> wall_p(p_start.begin() + static_cast<std::ptrdiff_t>(np),
+                                       p_start.end());
+      const std::vector<double> arriving = value_at_departure(
+          old_walls, next.loads.wet, next.wall_slip, wall_p, wall_tangents(old_walls), dt);
+      std::copy(arriving.begin(), arriving.end(), p_start.begin() + static_cast<std::ptrdiff_t>(np));
+    }
+    fields.rho.resize(nn), fields.beta.resize(nn), fields.compression_rhs.resize(nn);
+    for (std::size_t n = 0; n < nn; ++n) fields.rho[n] = tait.density(p_start[n]);
+    fields.continuity_un = fields.un, fields.continuity_vn = fields.vn;
+    for (std::size_t j = 0; j < nw; ++j)
+      fields.continuity_un[np + j] = old_walls.vx[j], fields.continuity_vn[np + j] = old_walls.vy[j];
+  }
+  auto masses_now = [&]() {
+    return compressible ? lumped_masses(mesh, fields.x, fields.y, fields.rho)
+                        : lumped_masses(mesh, fields.x, fields.y, def_.density);
+  };
 
   const double velocity_floor = 1e-6 * def_.scaling_velocity * std::sqrt(static_cast<double>(nn));
   for (int k = 0; k < def_.picard_max_iterations && !it.converged; ++k) {
     clock = Clock::now();
     if (k > 0) pull_back_inverted(fields, mesh, P, it, old_walls, walls, dt);
     set_midpoint_configuration(fields, P, it, old_walls, walls, dt);
-    shift_to_carried_momentum(fields, mesh, P,
-                              lumped_masses(mesh, fields.x, fields.y, def_.density));
+    shift_to_carried_momentum(fields, mesh, P, masses_now());
+    if (compressible) {
+      // (1/(gamma dt)) (ln(1 + p/B) - ln(1 + p^n/B)), linearised about the iterate's p*.
+      std::copy_n(fields.un.begin(), np, fields.continuity_un.begin());
+      std::copy_n(fields.vn.begin(), np, fields.continuity_vn.begin());
+      const std::vector<double>& p_iterate = k == 0 ? p_start : it.pr;
+      for (std::size_t n = 0; n < nn; ++n) {
+        const double ps = p_iterate[n];
+        const double beta = tait.compressibility(ps) / dt;
+        fields.beta[n] = beta;
+        fields.compression_rhs[n] =
+            beta * ps - (tait.log_density(ps) - tait.log_density(p_start[n])) / dt;
+      }
+    }
     system.assemble(mesh, dofs, fields, element_params, volume_change, k, schur && k == 0,
                     friction.on_particles.empty() ? nullptr : &friction);
     stats.seconds_assemble += seconds_since(clock);
@@ -149,7 +186,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
 
   clock = Clock::now();
   set_midpoint_configuration(fields, P, it, old_walls, walls, dt);
-  const std::vector<double> masses = lumped_masses(mesh, fields.x, fields.y, def_.density);
+  const std::vector<double> masses = masses_now();
   shift_to_carried_momentum(fields, mesh, P, masses);
   compute_loads(mesh, fields, element_params, it.ux, it.uy, it.pr, def_.picard_max_iterations,
                 next.loads);
@@ -172,6 +209,28 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
 double FluidSolver::area() const {
   return mesh_area(state_.mesh, state_.particles.x, state_.particles.y, state_.walls.x,
                    state_.walls.y);
+}
+
+double FluidSolver::mass() const {
+  const Particles& P = state_.particles;
+  const Mesh& mesh = state_.mesh;
+  const WallNodes& w = state_.walls;
+  const std::size_t np = P.size();
+  if (def_.model == FluidModel::incompressible) return def_.density * area();
+  const Tait tait = Tait::of(def_);
+  double m = 0.0;
+  for (const auto& t : mesh.triangles) {
+    double rho = 0.0;
+    std::array<Vec2, 3> v;
+    for (int k = 0; k < 3; ++k) {
+      const auto n = static_cast<std::size_t>(t[k]);
+      const bool wall = n >= np;
+      v[k] = wall ? Vec2{w.x[n - np], w.y[n - np]} : Vec2{P.x[n], P.y[n]};
+      rho += tait.density(wall ? state_.loads.p[n - np] : P.p[n]) / 3.0;
+    }
+    m += rho * signed_area(v[0].x, v[0].y, v[1].x, v[1].y, v[2].x, v[2].y);
+  }
+  return m;
 }
 
 double FluidSolver::reference_volume() const {

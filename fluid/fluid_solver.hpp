@@ -63,6 +63,9 @@ class FluidSolver {
   /// The sum of the particles' reference volumes, m^2: the initial area less the fluid that
   /// left the domain box, whatever the mesh does (Particles::volume).
   double reference_volume() const;
+  /// The fluid's mass, kg/m: the sum over the mesh of each triangle's area times the mean of its
+  /// vertices' densities (rho for the incompressible fluid; rho(p) for the weakly compressible).
+  double mass() const;
   /// Kinetic energy of the particles, with lumped nodal masses, J/m.
   double kinetic_energy() const;
   /// Momentum of the particles, kg m/s per metre: their velocities times the masses they carry

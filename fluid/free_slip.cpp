@@ -32,6 +32,33 @@ std::vector<Vec2> wall_tangents(const WallNodes& w) {
   return t;
 }
 
+namespace {
+
+/// The neighbour of wall node j that the fluid comes from, sliding at c (m/s) along the wall,
+/// and the fraction f of the gap to it that the fluid covers in dt: the departure point
+/// x_j - c dt lies at f between j and it. node < 0: none (an end, or c = 0).
+struct Upstream {
+  int node = -1;
+  double f = 0.0;
+};
+Upstream upstream_of(const WallNodes& w, const WallAdjacency& adjacency,
+                     const std::vector<Vec2>& tangents, std::size_t j, double c, double dt) {
+  Upstream u;
+  double best = 0.0, gap = 0.0;
+  for (int k = adjacency.start[j]; k < adjacency.start[j + 1]; ++k) {
+    const auto& seg =
+        w.segments[static_cast<std::size_t>(adjacency.segment[static_cast<std::size_t>(k)])];
+    const int other = seg[0] == static_cast<int>(j) ? seg[1] : seg[0];
+    const Vec2 d{w.x[other] - w.x[j], w.y[other] - w.y[j]};
+    const double along = -(c >= 0.0 ? 1.0 : -1.0) * dot(d, tangents[j]);
+    if (along > best) best = along, u.node = other, gap = norm(d);
+  }
+  if (u.node >= 0) u.f = std::min(1.0, std::abs(c) * dt / gap);
+  return u;
+}
+
+}  // namespace
+
 // Free slip: the tangential velocity, relative to the wall, of the fluid that reaches each
 // wall node during the step, at t^n, m/s. A wall node is fixed to the wall, not to the fluid,
 // so its velocity at t^n is not its own last value but that of the fluid upstream of it: the
@@ -65,24 +92,29 @@ std::vector<double> departure_slip(const Particles& P, const WallNodes& w,
       continue;
     }
     const double c = last_slip[j];
-    int upstream = -1;
-    double best = 0.0, gap = 0.0;
-    for (int k = adjacency.start[j]; k < adjacency.start[j + 1]; ++k) {
-      const auto& seg =
-          w.segments[static_cast<std::size_t>(adjacency.segment[static_cast<std::size_t>(k)])];
-      const int other = seg[0] == static_cast<int>(j) ? seg[1] : seg[0];
-      const Vec2 d{w.x[other] - w.x[j], w.y[other] - w.y[j]};
-      const double along = -(c >= 0.0 ? 1.0 : -1.0) * dot(d, tangents[j]);
-      if (along > best) best = along, upstream = other, gap = norm(d);
-    }
-    if (upstream < 0 || !wet[upstream]) {
+    const Upstream u = upstream_of(w, adjacency, tangents, j, c, dt);
+    if (u.node < 0 || !wet[u.node]) {
       slip[j] = c;
       continue;
     }
-    const double f = std::min(1.0, std::abs(c) * dt / gap);
-    slip[j] = (1.0 - f) * c + f * last_slip[upstream];
+    slip[j] = (1.0 - u.f) * c + u.f * last_slip[u.node];
   }
   return slip;
+}
+
+std::vector<double> value_at_departure(const WallNodes& w, const std::vector<char>& wet,
+                                       const std::vector<double>& last_slip,
+                                       const std::vector<double>& value,
+                                       const std::vector<Vec2>& tangents, double dt) {
+  const std::size_t nw = w.size();
+  const WallAdjacency adjacency(nw, w.segments);
+  std::vector<double> out(value);
+  for (std::size_t j = 0; j < nw; ++j) {
+    if (!wet[j]) continue;
+    const Upstream u = upstream_of(w, adjacency, tangents, j, last_slip[j], dt);
+    if (u.node >= 0 && wet[u.node]) out[j] = (1.0 - u.f) * value[j] + u.f * value[u.node];
+  }
+  return out;
 }
 
 void add_departure_slip(NodalFields& fields, std::vector<double>& ux, std::vector<double>& uy,

@@ -31,6 +31,14 @@ std::vector<double> departure_slip(const Particles& P, const WallNodes& w,
                                    const std::vector<double>& last_slip, const Mesh& mesh,
                                    const std::vector<Vec2>& tangents, double dt);
 
+/// A wall nodes' field at t^n (`value`, one per node) at each wet node's departure point, as
+/// departure_slip() takes the slip: the fluid that reaches a sliding wall node during the step
+/// is that of the point c dt upstream (the weakly compressible fluid's pressure there).
+std::vector<double> value_at_departure(const WallNodes& w, const std::vector<char>& wet,
+                                       const std::vector<double>& last_slip,
+                                       const std::vector<double>& value,
+                                       const std::vector<Vec2>& tangents, double dt);
+
 /// Adds departure_slip() along the t^n and t^{n+1} tangents to fields' u^n and to (ux, uy), m/s.
 void add_departure_slip(NodalFields& fields, std::vector<double>& ux, std::vector<double>& uy,
                         const Particles& P, const Mesh& mesh, const WallNodes& old_walls,

@@ -17,6 +17,17 @@ std::vector<double> lumped_masses(const Mesh& mesh, const std::vector<double>& x
   return m;
 }
 
+std::vector<double> lumped_masses(const Mesh& mesh, const std::vector<double>& x,
+                                  const std::vector<double>& y, const std::vector<double>& rho) {
+  std::vector<double> m(mesh.particle_count, 0.0);
+  for (const auto& t : mesh.triangles) {
+    const double third = signed_area(x[t[0]], y[t[0]], x[t[1]], y[t[1]], x[t[2]], y[t[2]]) / 3.0;
+    for (int n : t)
+      if (!mesh.is_wall(n)) m[n] += rho[n] * third;
+  }
+  return m;
+}
+
 void shift_to_carried_momentum(NodalFields& f, const Mesh& mesh, const Particles& P,
                                const std::vector<double>& m) {
   const std::size_t nf = static_cast<std::size_t>(mesh.fragment_count);

@@ -33,6 +33,11 @@ namespace gannet::fluid {
 std::vector<double> lumped_masses(const Mesh& mesh, const std::vector<double>& x,
                                   const std::vector<double>& y, double rho);
 
+/// The same with each node's own density rho[n] (the weakly compressible fluid: rho(p)), kg/m^3;
+/// a triangle's third at node n is rho[n] times a third of its area.
+std::vector<double> lumped_masses(const Mesh& mesh, const std::vector<double>& x,
+                                  const std::vector<double>& y, const std::vector<double>& rho);
+
 /// Sets u^n of the particles (f.un, f.vn) to their velocity (P.vx, P.vy) plus their fragment's
 /// shift, which makes sum m (u^n) over a fragment of kSprayParticles or more its carried momentum
 /// sum P.mass (P.vx, P.vy). @param m lumped_masses() on f's configuration.

@@ -18,8 +18,8 @@ PicardState start_picard(const Particles& P, const WallNodes& old_walls, const W
   it.ux.resize(nn), it.uy.resize(nn), it.pr.assign(nn, 0.0);
   it.rx.assign(nn, 0.0), it.ry.assign(nn, 0.0), it.rx_old.assign(nn, 0.0),
       it.ry_old.assign(nn, 0.0);
-  fields = NodalFields{std::vector<double>(nn), std::vector<double>(nn), std::vector<double>(nn),
-                       std::vector<double>(nn)};
+  fields = NodalFields{};
+  fields.x.resize(nn), fields.y.resize(nn), fields.un.resize(nn), fields.vn.resize(nn);
   p_start.assign(nn, 0.0);
   for (std::size_t i = 0; i < np; ++i)
     it.ux[i] = fields.un[i] = P.vx[i], it.uy[i] = fields.vn[i] = P.vy[i], p_start[i] = P.p[i];

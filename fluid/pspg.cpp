@@ -14,7 +14,7 @@ double pspg_tau(double he, const ElementParams& q) {
 
 ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<double, 3>& y,
                            const std::array<double, 3>& un, const std::array<double, 3>& vn,
-                           const ElementParams& q) {
+                           const ElementParams& q, const ElementCompression* compression) {
   ElementSystem e;
   const double twice_area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
   const double A = 0.5 * twice_area;
@@ -39,10 +39,16 @@ ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<doub
   const double tau_dt = tau / q.dt, tau_rho_area = tau / q.density * A;
   for (int i = 0; i < 3; ++i) {
     const int ui = 3 * i, vi = ui + 1, pi = ui + 2;
-    at(ui, ui) += mass_dt;
-    at(vi, vi) += mass_dt;
-    e.b[ui] += mass * (un[i] / q.dt + q.gx);
-    e.b[vi] += mass * (vn[i] / q.dt + q.gy);
+    const double mass_i = compression ? compression->rho[i] * A / 3.0 : mass;
+    const double mass_dt_i = compression ? mass_i / q.dt : mass_dt;
+    at(ui, ui) += mass_dt_i;
+    at(vi, vi) += mass_dt_i;
+    e.b[ui] += mass_i * (un[i] / q.dt + q.gx);
+    e.b[vi] += mass_i * (vn[i] / q.dt + q.gy);
+    if (compression) {
+      at(pi, pi) += third * compression->beta[i];
+      e.b[pi] += third * compression->rhs[i];
+    }
     double sum_u = 0.0;  // (tau/dt)(grad N_i, u^n) + tau (grad N_i, g), continuity right side
     double div_n = 0.0;  // (N_i, div u^n)
     for (int j = 0; j < 3; ++j) {
@@ -60,8 +66,12 @@ ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<doub
       at(pi, vj) += third * (c[j] + tau_dt * c[i]);
       // (tau/rho)(grad q, grad p)
       at(pi, pj) += tau_rho_area * (b[i] * b[j] + c[i] * c[j]);
-      sum_u += b[i] * un[j] + c[i] * vn[j];
-      div_n += b[j] * un[j] + c[j] * vn[j];
+      // The continuity's u^n: a sliding wall node's own, for the weakly compressible fluid
+      // (ElementCompression::un).
+      const double cu = compression ? compression->un[j] : un[j];
+      const double cv = compression ? compression->vn[j] : vn[j];
+      sum_u += b[i] * cu + c[i] * cv;
+      div_n += b[j] * cu + c[j] * cv;
     }
     e.b[pi] += tau_dt * A / 3.0 * sum_u + tau * A * (b[i] * q.gx + c[i] * q.gy);
     if (q.divergence_removed < 1.0) e.b[pi] += (1.0 - q.divergence_removed) * third * div_n;

@@ -29,6 +29,19 @@ struct ElementParams {
   double divergence_removed = 1.0;
 };
 
+/// The weakly compressible model's terms of one element, per vertex (FluidDef::model): the
+/// lumped mass uses rho[k], and vertex k's continuity row gains beta[k] p_k on the left and
+/// rhs[k] on the right, both per unit area (lumped: A/3 each): the linearised
+/// (1/(gamma dt)) (ln(1 + p/B) - ln(1 + p^n/B)) about the iterate's pressure. The continuity
+/// rows take u^n from (un, vn), in which a sliding wall node has its wall's velocity, not the
+/// fluid's slip (PspgSystem::assemble drops the slip from those rows, docs/design.md).
+struct ElementCompression {
+  std::array<double, 3> rho{};     ///< kg/m^3
+  std::array<double, 3> beta{};    ///< 1/(Pa s)
+  std::array<double, 3> rhs{};     ///< 1/s
+  std::array<double, 3> un{}, vn{};  ///< the continuity's u^n, m/s
+};
+
 /// The PSPG parameter of an element of size h_e (m) under q, s.
 double pspg_tau(double he, const ElementParams& q);
 
@@ -41,10 +54,12 @@ struct ElementSystem {
 };
 
 /// Assembles the element with vertices (x[k], y[k]), m, counter-clockwise, and the velocities
-/// (un[k], vn[k]) of t^n, m/s. @pre the element's area is positive.
+/// (un[k], vn[k]) of t^n, m/s; `compression` null for the incompressible fluid. @pre the
+/// element's area is positive.
 ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<double, 3>& y,
                            const std::array<double, 3>& un, const std::array<double, 3>& vn,
-                           const ElementParams& params);
+                           const ElementParams& params,
+                           const ElementCompression* compression = nullptr);
 
 /// The momentum rows of the element only (rows 3a, 3a+1 of A [u; p] - b): the residual at each
 /// vertex of the current (u, v, p), N/m. Used for the wall reactions.

@@ -151,8 +151,17 @@ ElementSystem element_system(const std::array<int, 3>& t, const NodalFields& f,
     throw NumericalError(
         fmt::format("an element inverted near ({:.6g}, {:.6g}) m at Picard iteration {}",
                     (ex[0] + ex[1] + ex[2]) / 3, (ey[0] + ey[1] + ey[2]) / 3, iteration + 1));
+  if (f.rho.empty())
+    return pspg_element(ex, ey, {f.un[t[0]], f.un[t[1]], f.un[t[2]]},
+                        {f.vn[t[0]], f.vn[t[1]], f.vn[t[2]]}, q);
+  const ElementCompression c{
+      {f.rho[t[0]], f.rho[t[1]], f.rho[t[2]]},
+      {f.beta[t[0]], f.beta[t[1]], f.beta[t[2]]},
+      {f.compression_rhs[t[0]], f.compression_rhs[t[1]], f.compression_rhs[t[2]]},
+      {f.continuity_un[t[0]], f.continuity_un[t[1]], f.continuity_un[t[2]]},
+      {f.continuity_vn[t[0]], f.continuity_vn[t[1]], f.continuity_vn[t[2]]}};
   return pspg_element(ex, ey, {f.un[t[0]], f.un[t[1]], f.un[t[2]]},
-                      {f.vn[t[0]], f.vn[t[1]], f.vn[t[2]]}, q);
+                      {f.vn[t[0]], f.vn[t[1]], f.vn[t[2]]}, q, &c);
 }
 
 PspgSystem::PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur)
@@ -243,6 +252,15 @@ void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalField
     const auto& t = mesh.triangles[e];
     ElementSystem es = element_system(t, f, q, iteration);
     rotate_to_wall_frame(t, dofs, es);
+    // The weakly compressible fluid's continuity is Lagrangian: a sliding wall node is fixed
+    // to its wall while the fluid slides past, so its slip moves no element's corner, and in
+    // the continuity rows it would compress or expand the wall layer by the slip's gradient
+    // along the wall without the area changing (mass made or lost: 0.63% in 40 us on the
+    // piston, and its shock 20% low). Those rows see the wall's own velocity.
+    if (!f.rho.empty())
+      for (int a = 0; a < 3; ++a)
+        if (dofs.nodes[t[a]].rotated)
+          for (int b = 0; b < 3; ++b) es.a[9 * (3 * b + 2) + 3 * a] = 0.0;
     if (!area_change.empty())
       for (int a = 0; a < 3; ++a)
         es.b[3 * a + 2] += q.divergence_removed * area_change[e] / (3.0 * q.dt);

@@ -55,6 +55,10 @@ DofMap number_dofs(const Mesh& mesh, std::size_t particles, const WallNodes& wal
 struct NodalFields {
   std::vector<double> x, y;    ///< the configuration the operators are evaluated on, m
   std::vector<double> un, vn;  ///< velocity at t^n, m/s
+  /// The weakly compressible model's per-node terms (ElementCompression); empty for the
+  /// incompressible fluid. (continuity_un, continuity_vn): u^n with a sliding wall node's own
+  /// velocity in place of the fluid's slip, m/s.
+  std::vector<double> rho, beta, compression_rhs, continuity_un, continuity_vn;
 };
 
 /// The element system of triangle t on the fields' configuration. Throws NumericalError when

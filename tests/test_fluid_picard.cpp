@@ -126,8 +126,8 @@ TEST(FluidPicard, MidpointConfiguration) {
   walls.y = {-0.5 * kH, -0.5 * kH};
   PicardState it = zero_state(3);
   it.ux[0] = 2.0, it.uy[0] = -4.0;
-  NodalFields f{std::vector<double>(3), std::vector<double>(3), std::vector<double>(3),
-                std::vector<double>(3)};
+  NodalFields f;
+  f.x.resize(3), f.y.resize(3), f.un.resize(3), f.vn.resize(3);
   const double dt = 1e-4;
   set_midpoint_configuration(f, P, it, old_walls, walls, dt);
   EXPECT_NEAR(f.x[0], 1e-4, 1e-18);

@@ -18,7 +18,12 @@ constexpr double kL = 0.002, kHeight = 0.001;  // m: the wall segment and the pa
 // triangle {1, 2, 0} of area A = L H / 2.
 struct Triangle {
   Mesh mesh;
-  NodalFields f{{0.5 * kL, 0.0, kL}, {kHeight, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+  NodalFields f = [] {
+    NodalFields n;
+    n.x = {0.5 * kL, 0.0, kL}, n.y = {kHeight, 0.0, 0.0}, n.un = {0.0, 0.0, 0.0};
+    n.vn = {0.0, 0.0, 0.0};
+    return n;
+  }();
   WallLoads loads;
   Triangle() {
     mesh.particle_count = 1, mesh.wall_count = 2;

@@ -18,6 +18,7 @@ set(GANNET_VALIDATE_INPUTS ${PROJECT_SOURCE_DIR}/cases/jet_plate.toml
   ${PROJECT_SOURCE_DIR}/cases/bird_leading_edge.toml
   ${PROJECT_SOURCE_DIR}/cases/bird_leading_edge_offset.toml
   ${PROJECT_SOURCE_DIR}/cases/dam_break.toml
+  ${PROJECT_SOURCE_DIR}/cases/piston.toml
   ${PROJECT_SOURCE_DIR}/tests/data/martin_moyce1952_dam_break.csv
   ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv
   ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv)
@@ -29,6 +30,7 @@ file(READ ${PROJECT_SOURCE_DIR}/cases/gate_dam_break.toml GANNET_VALIDATE_GATE_T
 file(READ ${PROJECT_SOURCE_DIR}/cases/bird_leading_edge.toml GANNET_VALIDATE_EDGE_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/cases/bird_leading_edge_offset.toml GANNET_VALIDATE_EDGE_OFFSET_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/cases/dam_break.toml GANNET_VALIDATE_DAM_TEXT)
+file(READ ${PROJECT_SOURCE_DIR}/cases/piston.toml GANNET_VALIDATE_PISTON_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/martin_moyce1952_dam_break.csv GANNET_VALIDATE_DAM_REFERENCE_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/planar_jet_pressure_profile.csv GANNET_VALIDATE_PROFILE_TEXT)
 file(READ ${PROJECT_SOURCE_DIR}/tests/data/antoci2007_gate_tip.csv GANNET_VALIDATE_GATE_TIP_TEXT)

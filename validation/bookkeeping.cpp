@@ -70,15 +70,25 @@ void Studies::bookkeeping() {
       csv +=
           fmt::format("{},{},{},{}\n", r.name, (t[k] - t0) / T, 1.0 + (area[k] - held[k]) / area[0],
                       ke[0] != 0.0 ? ke[k] / ke[0] : std::numeric_limits<double>::quiet_NaN());
-    const double drift = max_relative_drift(area, held);
     const double left = 1.0 - held.back() / area[0];  // the fluid that left the domain box
-    res_.checks.push_back(checked(
-        "bookkeeping", fmt::format("area drift, {}", r.name),
-        fmt::format("initial area {:.6g} mm²", area[0] * 1e6),
-        signed_percent(drift) + " (largest)" +
-            (left > 1e-9 ? fmt::format("; {:.2f}% of the fluid left the domain box", 100 * left)
-                         : ""),
-        fmt::format("within {:g}%", 100 * kAreaTolerance), std::abs(drift) <= kAreaTolerance));
+    if (h.has("mass")) {
+      // The weakly compressible fluid's area follows its pressure: its mass is what is kept.
+      const auto& mass = h.column("mass");
+      const double drift = max_relative_drift(mass, std::vector<double>(mass.size(), mass[0]));
+      res_.checks.push_back(checked(
+          "bookkeeping", fmt::format("mass drift, {}", r.name),
+          fmt::format("initial mass {:.6g} kg/m", mass[0]), signed_percent(drift) + " (largest)",
+          fmt::format("within {:g}%", 100 * kAreaTolerance), std::abs(drift) <= kAreaTolerance));
+    } else {
+      const double drift = max_relative_drift(area, held);
+      res_.checks.push_back(checked(
+          "bookkeeping", fmt::format("area drift, {}", r.name),
+          fmt::format("initial area {:.6g} mm²", area[0] * 1e6),
+          signed_percent(drift) + " (largest)" +
+              (left > 1e-9 ? fmt::format("; {:.2f}% of the fluid left the domain box", 100 * left)
+                           : ""),
+          fmt::format("within {:g}%", 100 * kAreaTolerance), std::abs(drift) <= kAreaTolerance));
+    }
     // The gate's and the dam break's water start at rest: no momentum to balance.
     if (r.u0 > 0.0) momentum(r);
     if (r.u0 > 0.0 && h.has("plate.fx")) lateral(r);
@@ -107,9 +117,16 @@ void Studies::momentum(const Run& r) {
   const std::string balance_tol = fmt::format("within {:g}%", 100 * kMomentumTolerance);
   try {
     const auto& t = h.column("t");
-    const std::string target = loaded_target(h);
+    // Every target's impulse: the piston's floor takes it, its side walls none.
+    std::string target;
+    double impulse = 0.0;
+    for (const auto& t : r.def.targets)
+      if (h.has(t.name + ".fx")) {
+        target += (target.empty() ? "" : " + ") + t.name;
+        impulse += impulse_along(h, t.name, r.direction);
+      }
+    if (target.empty()) target = loaded_target(h);  // throws: none has a force column
     const double p0 = r.rho * h.column("area")[0] * r.u0;  // N s/m
-    const double impulse = impulse_along(h, target, r.direction);
     res_.checks.push_back(reported("bookkeeping",
                                    fmt::format("{} impulse / momentum, {}", target, what),
                                    fmt::format("{} = {:.4g} N s/m", ref_text, p0),
@@ -124,7 +141,8 @@ void Studies::momentum(const Run& r) {
     // On the leading edge the fluid runs down the flanks at the end, along the motion, and the
     // sliding wall nodes' share of it (their lumped mass, which no particle carries) is not in
     // the fluid's momentum: reported (docs/validation.md, "Momentum on a curved wall").
-    if (target == "edge" && r.wall_condition != "no_slip_nodal")
+    // So on the piston, whose fluid slides down its side walls.
+    if ((target == "edge" || r.case_name == kPistonCase) && r.wall_condition != "no_slip_nodal")
       res_.checks.push_back(reported("bookkeeping", balance_name, ref_text, value));
     else
       res_.checks.push_back(checked("bookkeeping", balance_name, ref_text, value, balance_tol,

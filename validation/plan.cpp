@@ -23,7 +23,7 @@ using cases::TargetDef;
 
 const std::vector<std::string>& case_names() {
   static const std::vector<std::string> names{kJetCase,  kHemiCase,       kFlatCase, kGateCase,
-                                              kEdgeCase, kEdgeOffsetCase, kDamCase};
+                                              kEdgeCase, kEdgeOffsetCase, kDamCase, kPistonCase};
   return names;
 }
 
@@ -34,6 +34,7 @@ const char* case_text(const std::string& name) {
   if (name == kEdgeCase) return kEdgeCaseText;
   if (name == kEdgeOffsetCase) return kEdgeOffsetCaseText;
   if (name == kDamCase) return kDamCaseText;
+  if (name == kPistonCase) return kPistonCaseText;
   return kBirdFlatCaseText;
 }
 

@@ -24,6 +24,7 @@ constexpr const char* kGateCase = "gate_dam_break";
 constexpr const char* kEdgeCase = "bird_leading_edge";
 constexpr const char* kEdgeOffsetCase = "bird_leading_edge_offset";
 constexpr const char* kDamCase = "dam_break";
+constexpr const char* kPistonCase = "piston";
 constexpr const char* kGateTipX = "gate.tip.ux";  ///< the gate tip's horizontal displacement, m
 constexpr const char* kGateTipY = "gate.tip.uy";  ///< its vertical displacement, m
 constexpr const char* kCouplingColumn = "coupling_iterations";

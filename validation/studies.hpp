@@ -2,7 +2,8 @@
 // The studies of `gannet validate` (docs/validation.md), and the
 // context they share: the plan whose runs they measure, and the checks and plots they add. Each
 // family is a file of its own: jets.cpp (speed, similarity, convergence, profile), birds.cpp,
-// symmetry.cpp (the leading edge, and the mirrored runs), dam_break.cpp, gate.cpp, and
+// symmetry.cpp (the leading edge, and the mirrored runs), dam_break.cpp, gate.cpp,
+// compressible.cpp (the weakly compressible piston), and
 // bookkeeping.cpp (every run: completion, area, momentum, lateral impulse, retried steps).
 
 #include <cstddef>
@@ -56,6 +57,8 @@ constexpr double kEdgeMirrorTolerance = 2.0;    ///< the halves' centroids mirro
 constexpr double kEdgeHalvesMin = 0.45;         ///< REFERENCE: each half 45-55% of the area
 constexpr double kEdgeHalvesMax = 0.55;
 constexpr double kEdgeHalvesTogether = 0.90;  ///< and both at least 90%
+inline const std::vector<double> kPistonSpeeds{100.0, 300.0};  ///< m/s
+constexpr double kShockTolerance = 0.05;  ///< the piston: p1 within 5%, the shock within 5% of H
 
 /// What the studies add, in report order.
 struct Results {
@@ -88,6 +91,9 @@ class Studies {
   /// The symmetric leading edge `edge`: its lateral impulse, its two halves; the off-axis case
   /// `offset` against its mirror image `mirrored` (symmetry.cpp).
   void symmetry(std::size_t edge, std::size_t offset, std::size_t mirrored);
+  /// The weakly compressible piston at each speed of `runs` against Rankine-Hugoniot
+  /// (compressible.cpp).
+  void piston(const std::vector<std::size_t>& runs);
   /// The dam break's front against Martin and Moyce 1952 (dam_break.cpp).
   void dam_break(std::size_t index);
   /// The hemispherical and the flat-ended bird (birds.cpp).

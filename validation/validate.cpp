@@ -100,7 +100,8 @@ std::vector<std::string> notes(bool quick) {
 
 const std::vector<std::string>& study_names() {
   static const std::vector<std::string> names{"speed", "similarity", "convergence", "profile",
-                                              "birds", "symmetry",   "dam_break",   "gate"};
+                                              "birds", "symmetry",   "dam_break",   "gate",
+                                              "piston"};
   return names;
 }
 
@@ -152,6 +153,7 @@ int validate(const ValidateOptions& options) {
   std::vector<std::pair<std::size_t, std::size_t>> mirrored_cases;  // (given, mirrored)
   std::optional<std::size_t> profile_run, profile_slip_run, hemi_run, flat_run, gate_run;
   std::optional<std::size_t> edge_run, offset_run, mirrored_run, dam_run;
+  std::vector<std::size_t> piston_runs;
   if (wants("speed") || wants("similarity"))
     for (double u0 : speeds) {
       speed_runs.push_back(add_jet(plan, {.u0 = u0}));
@@ -201,6 +203,11 @@ int validate(const ValidateOptions& options) {
   }
   if (wants("dam_break")) dam_run = add_case(plan, kDamCase);
   if (wants("gate")) gate_run = add_case(plan, kGateCase);
+  if (wants("piston"))
+    for (double u0 : kPistonSpeeds)
+      piston_runs.push_back(add_case(plan, kPistonCase,
+                                     {fmt::format("body.water.velocity=[0.0,{:g}]", -u0)},
+                                     fmt::format("_{:g}", u0)));
 
   std::vector<Job> job_list;
   for (Run& r : plan.runs) {
@@ -242,6 +249,7 @@ int validate(const ValidateOptions& options) {
   }
   if (wants("dam_break")) s.dam_break(*dam_run);
   if (wants("gate")) s.gate(*gate_run);
+  if (wants("piston")) s.piston(piston_runs);
   s.bookkeeping();
   const std::string plots_note = make_plots(out, res.plots);
 
