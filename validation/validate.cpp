@@ -85,6 +85,11 @@ std::vector<std::string> notes(bool quick) {
       "experiment's, its time in [0.09, 0.22] s (the experiment's maximum is flat), the "
       "vertical peak within 25%; the late phase's mean |Δ| over [0.2, 0.36] s and the material "
       "model are reported.",
+      "**Piston**: the weakly compressible column (cases/piston.toml) against the Rankine-"
+      "Hugoniot shock of Tait's water: the mean floor pressure from a fifth of the window to "
+      "0.8 H/(U + u0) (before the shock meets the column's top) within 5% of p1; the shock's "
+      "height, where the side wall's pressure falls through p1/2, at each probe time, within 5% "
+      "of H of U (t − t0). Its bookkeeping checks the mass, Σ A ρ(p), instead of the area.",
       "Each run is a child process `gannet run` of this executable, with the run's `--set` "
       "overrides; a run that exits non-zero or crashes fails the check `run ... completes`, and "
       "every check that needs it is FAIL, not measured."};
