@@ -158,7 +158,6 @@ class Reader {
   void read_fluid(const Scope& s, CaseDef& def) const {
     fluid::FluidDef& f = def.fluid;
     f.model = read_word(s, "model", kModelWords, fluid::FluidModel::incompressible);
-    const bool compressible = f.model == fluid::FluidModel::weakly_compressible;
     f.density = s.number("density", f.density, kPositive, "kg/m^3", "1000.0");
     f.sound_speed = s.number("sound_speed", f.sound_speed, kPositive, "m/s", "1483.0");
     f.tait_exponent = s.number("tait_exponent", f.tait_exponent, Range{1.0, 100.0, false, false},
@@ -190,16 +189,7 @@ class Reader {
                        fmt::format("must be {} (below alpha = {}), not {}", below_alpha.describe(),
                                    f.alpha, f.initial_contact_distance),
                        "Set initial_contact_distance below alpha, e.g. 0.7 with alpha = 1.2");
-    // The weakly compressible fluid's area follows its pressure: no correction by default.
-    f.mass_correction = s.number("mass_correction", compressible ? 0.0 : f.mass_correction,
-                                 kUnitClosed, "", "0.2");
-    if (compressible && f.mass_correction != 0.0)
-      s.fail_at("mass_correction",
-                fmt::format("must be 0 with model = \"weakly_compressible\", not {}: that "
-                            "fluid's area changes with its pressure, and the correction would "
-                            "undo the compression",
-                            f.mass_correction),
-                "Remove mass_correction, or set it to 0");
+    f.mass_correction = s.number("mass_correction", f.mass_correction, kUnitClosed, "", "0.2");
     const std::optional<double> u = s.number_or_auto("scaling_velocity", kPositive, "m/s", "10.0");
     def.scaling_velocity_auto = !u.has_value();
     f.scaling_velocity = u.value_or(0.0);

@@ -37,9 +37,6 @@ std::string check(const FluidDef& d) {
     return fmt::format("sound_speed must be > 0 m/s, not {}", d.sound_speed);
   if (!(d.tait_exponent >= 1.0) || !std::isfinite(d.tait_exponent))
     return fmt::format("tait_exponent must be >= 1, not {}", d.tait_exponent);
-  if (d.model == FluidModel::weakly_compressible && d.mass_correction != 0.0)
-    return "mass_correction must be 0 with the weakly compressible model: its area changes with "
-           "its pressure, and the correction would undo the compression";
   return {};
 }
 

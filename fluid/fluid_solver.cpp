@@ -89,8 +89,14 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   stats.added = changes.added, stats.removed = changes.removed;
   stats.wall_corrections = changes.at_wall;
   stats.seconds_remesh = seconds_since(clock);
-  const std::vector<double> volume_change =
-      volume_corrections(P, mesh, old_walls, def_.mass_correction, previous_fragments);
+  std::vector<double> density_ratio;  // the weakly compressible fluid's rho(p^n)/rho0
+  if (def_.model == FluidModel::weakly_compressible) {
+    const Tait eos = Tait::of(def_);
+    density_ratio.resize(P.size());
+    for (std::size_t i = 0; i < P.size(); ++i) density_ratio[i] = eos.density(P.p[i]) / eos.rho0;
+  }
+  const std::vector<double> volume_change = volume_corrections(
+      P, mesh, old_walls, def_.mass_correction, previous_fragments, density_ratio);
 
   // The unknowns and the system's pattern, once per remesh.
   clock = Clock::now();

@@ -162,7 +162,8 @@ void share_volume_at_splits(Particles& P, const Mesh& mesh, const std::vector<do
 // rho (R/dt)^2 times the change for a body of size R, and remeshing makes the area error jitter
 // from step to step, so an unsmoothed correction would be pressure noise.
 std::vector<double> volume_corrections(Particles& P, const Mesh& mesh, const WallNodes& w,
-                                       double beta, const FragmentsById& previous) {
+                                       double beta, const FragmentsById& previous,
+                                       const std::vector<double>& density_ratio) {
   std::vector<double> change(mesh.triangles.size(), 0.0);
   if (beta <= 0.0 || mesh.fragment_count == 0) return change;
   const std::size_t np = P.size();
@@ -174,7 +175,10 @@ std::vector<double> volume_corrections(Particles& P, const Mesh& mesh, const Wal
   for (std::size_t i = 0; i < np; ++i) {
     const int f = mesh.fragment[i];
     if (f < 0) continue;
-    area[f] += owned[i], reference[f] += P.volume[i], applied[f] += owned[i] * P.dilatation[i];
+    // The weakly compressible fluid's area at p = 0 (its mass over rho0) is what the reference
+    // volumes count.
+    const double at_rest = density_ratio.empty() ? owned[i] : owned[i] * density_ratio[i];
+    area[f] += at_rest, reference[f] += P.volume[i], applied[f] += owned[i] * P.dilatation[i];
   }
   std::vector<double> rate(nf, 0.0);  // relative area change of the fragment in this step
   for (int f = 0; f < nf; ++f) {

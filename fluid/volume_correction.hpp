@@ -55,7 +55,10 @@ void share_volume_at_splits(Particles& P, const Mesh& mesh, const std::vector<do
                             const FragmentsById& previous);
 
 /// Each element's imposed area change over the step, m^2, for beta (0 to 1); 0 for beta <= 0.
+/// `density_ratio`, per particle, rho(p)/rho0 of the weakly compressible fluid (empty: 1): a
+/// fragment's area then counts at rest, as its mass over rho0, against its reference volume.
 std::vector<double> volume_corrections(Particles& P, const Mesh& mesh, const WallNodes& w,
-                                       double beta, const FragmentsById& previous);
+                                       double beta, const FragmentsById& previous,
+                                       const std::vector<double>& density_ratio = {});
 
 }  // namespace gannet::fluid

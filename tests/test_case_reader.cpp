@@ -189,25 +189,22 @@ TEST_F(CaseReader, MassCorrectionOutOfRangeIsAnError) {
   EXPECT_TRUE(contains(m, "must be a number in [0, 1], not 1.5"));
 }
 
-TEST_F(CaseReader, TheWeaklyCompressibleModelRefusesTheMassCorrection) {
-  // Its area follows its pressure: a correction towards the reference area would undo it.
-  const std::string m = error_of(with_line(kWallLine, "model = \"weakly_compressible\"\n"
-                                                      "mass_correction = 0.2"));
-  expect_located(m, kWallLine + 1, "fluid.mass_correction");
-  EXPECT_TRUE(contains(m, "must be 0 with model = \"weakly_compressible\""));
+TEST_F(CaseReader, TheWeaklyCompressibleModelsKeysAreChecked) {
   EXPECT_TRUE(contains(error_of(with_line(kWallLine, "model = \"compressible\"")),
                        "must be \"incompressible\" or \"weakly_compressible\""));
-  EXPECT_TRUE(contains(error_of(with_line(kWallLine, "tait_exponent = 0.5")),
-                       "fluid.tait_exponent"));
+  const std::string m = error_of(with_line(kWallLine, "tait_exponent = 0.5"));
+  expect_located(m, kWallLine, "fluid.tait_exponent");
+  expect_located(error_of(with_line(kWallLine, "sound_speed = -1.0")), kWallLine,
+                 "fluid.sound_speed");
 }
 
 TEST_F(CaseReader, TheWeaklyCompressibleModelsDefaultsResolveTheShock) {
-  // No mass correction, Tezduyar's tau (bounded by dt), and "auto" dt at half a spacing per
-  // step of the shock, c0 + 2 u0: h = 1 mm, u0 = 10 m/s (kValid's jet), c0 = 1483 m/s.
+  // The mass correction (of the area at rest), Tezduyar's tau (bounded by dt), and "auto" dt at
+  // half a spacing per step of the shock, c0 + 2 u0: h = 1 mm, u0 = 10 m/s (kValid's jet).
   const CaseDef def =
       resolve_case(read_case_string(kValid, "t", {"fluid.model=\"weakly_compressible\""}));
   EXPECT_EQ(def.fluid.model, fluid::FluidModel::weakly_compressible);
-  EXPECT_EQ(def.fluid.mass_correction, 0.0);
+  EXPECT_EQ(def.fluid.mass_correction, 0.2);
   EXPECT_EQ(def.fluid.pspg_tau, fluid::PspgTau::tezduyar);
   const double u0 = norm(def.bodies.front().velocity);
   EXPECT_DOUBLE_EQ(*def.time.dt, 0.5 * 1e-3 / (1483.0 + 2.0 * u0));
