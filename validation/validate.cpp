@@ -85,6 +85,11 @@ std::vector<std::string> notes(bool quick) {
       "experiment's, its time in [0.09, 0.22] s (the experiment's maximum is flat), the "
       "vertical peak within 25%; the late phase's mean |Δ| over [0.2, 0.36] s and the material "
       "model are reported.",
+      "**Piston**: the weakly compressible column (cases/piston.toml) against the Rankine-"
+      "Hugoniot shock of Tait's water: the mean floor pressure from a fifth of the window to "
+      "0.8 H/(U + u0) (before the shock meets the column's top) within 5% of p1; the shock's "
+      "height, where the side wall's pressure falls through p1/2, at each probe time, within 5% "
+      "of H of U (t − t0). Its bookkeeping checks the mass, Σ A ρ(p), instead of the area.",
       "Each run is a child process `gannet run` of this executable, with the run's `--set` "
       "overrides; a run that exits non-zero or crashes fails the check `run ... completes`, and "
       "every check that needs it is FAIL, not measured."};
@@ -100,7 +105,8 @@ std::vector<std::string> notes(bool quick) {
 
 const std::vector<std::string>& study_names() {
   static const std::vector<std::string> names{"speed", "similarity", "convergence", "profile",
-                                              "birds", "symmetry",   "dam_break",   "gate"};
+                                              "birds", "symmetry",   "dam_break",   "gate",
+                                              "piston"};
   return names;
 }
 
@@ -152,6 +158,7 @@ int validate(const ValidateOptions& options) {
   std::vector<std::pair<std::size_t, std::size_t>> mirrored_cases;  // (given, mirrored)
   std::optional<std::size_t> profile_run, profile_slip_run, hemi_run, flat_run, gate_run;
   std::optional<std::size_t> edge_run, offset_run, mirrored_run, dam_run;
+  std::vector<std::size_t> piston_runs;
   if (wants("speed") || wants("similarity"))
     for (double u0 : speeds) {
       speed_runs.push_back(add_jet(plan, {.u0 = u0}));
@@ -201,6 +208,11 @@ int validate(const ValidateOptions& options) {
   }
   if (wants("dam_break")) dam_run = add_case(plan, kDamCase);
   if (wants("gate")) gate_run = add_case(plan, kGateCase);
+  if (wants("piston"))
+    for (double u0 : kPistonSpeeds)
+      piston_runs.push_back(add_case(plan, kPistonCase,
+                                     {fmt::format("body.water.velocity=[0.0,{:g}]", -u0)},
+                                     fmt::format("_{:g}", u0)));
 
   std::vector<Job> job_list;
   for (Run& r : plan.runs) {
@@ -242,6 +254,7 @@ int validate(const ValidateOptions& options) {
   }
   if (wants("dam_break")) s.dam_break(*dam_run);
   if (wants("gate")) s.gate(*gate_run);
+  if (wants("piston")) s.piston(piston_runs);
   s.bookkeeping();
   const std::string plots_note = make_plots(out, res.plots);
 
