@@ -120,10 +120,10 @@ void Studies::momentum(const Run& r) {
     // Every target's impulse: the piston's floor takes it, its side walls none.
     std::string target;
     double impulse = 0.0;
-    for (const auto& t : r.def.targets)
-      if (h.has(t.name + ".fx")) {
-        target += (target.empty() ? "" : " + ") + t.name;
-        impulse += impulse_along(h, t.name, r.direction);
+    for (const auto& each : r.def.targets)
+      if (h.has(each.name + ".fx")) {
+        target += (target.empty() ? "" : " + ") + each.name;
+        impulse += impulse_along(h, each.name, r.direction);
       }
     if (target.empty()) target = loaded_target(h);  // throws: none has a force column
     const double p0 = r.rho * h.column("area")[0] * r.u0;  // N s/m
