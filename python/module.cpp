@@ -28,23 +28,19 @@ namespace {
 
 using namespace gannet;
 
-/// A NumPy array over a vector's elements, without a copy, kept alive with `owner`; read-only
-/// unless `writable`. Valid until the vector changes: the state's arrays until the next step.
-template <class T>
-py::array_t<T> view(const std::vector<T>& v, py::handle owner, bool writable = false) {
-  py::array_t<T> a({static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))},
-                   v.data(), owner);
-  if (!writable) py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return a;
-}
-
-/// A slice [b, e) of a vector as a read-only NumPy view.
+/// A read-only NumPy array over the elements [b, e) of a vector, without a copy, which keeps
+/// `owner` alive. Valid until the vector changes: the state's arrays, until the next step.
 template <class T>
 py::array_t<T> slice(const std::vector<T>& v, std::size_t b, std::size_t e, py::handle owner) {
   py::array_t<T> a({static_cast<py::ssize_t>(e - b)}, {static_cast<py::ssize_t>(sizeof(T))},
                    v.data() + b, owner);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
+}
+
+template <class T>
+py::array_t<T> view(const std::vector<T>& v, py::handle owner) {
+  return slice(v, 0, v.size(), owner);
 }
 
 /// A simulation driven from Python: a cases::Run, with the Python targets it was given.
