@@ -39,7 +39,8 @@ void run_case(benchmark::State& state, const std::string& file,
       solve += r.fluid.seconds_solve, move += r.fluid.seconds_move;
       picard += r.fluid.picard_iterations, retries += r.retries, ++steps;
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double n = static_cast<double>(steps);
     state.counters["run_s"] = wall;
     state.counters["steps"] = n;
@@ -54,11 +55,15 @@ void run_case(benchmark::State& state, const std::string& file,
   }
 }
 
-void BM_JetPlate(benchmark::State& state) { run_case(state, "jet_plate.toml", {}); }
+void BM_JetPlate(benchmark::State& state) {
+  run_case(state, "jet_plate.toml", {});
+}
 void BM_BirdPlateHemiPaperDt(benchmark::State& state) {
   run_case(state, "bird_plate_hemi.toml", {"time.dt=2e-6", "time.end=0.0025"});
 }
-void BM_DamBreak(benchmark::State& state) { run_case(state, "dam_break.toml", {}); }
+void BM_DamBreak(benchmark::State& state) {
+  run_case(state, "dam_break.toml", {});
+}
 
 BENCHMARK(BM_JetPlate)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_BirdPlateHemiPaperDt)->Iterations(1)->Unit(benchmark::kSecond);

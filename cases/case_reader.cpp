@@ -160,8 +160,8 @@ class Reader {
     f.model = read_word(s, "model", kModelWords, fluid::FluidModel::incompressible);
     f.density = s.number("density", f.density, kPositive, "kg/m^3", "1000.0");
     f.sound_speed = s.number("sound_speed", f.sound_speed, kPositive, "m/s", "1483.0");
-    f.tait_exponent = s.number("tait_exponent", f.tait_exponent, Range{1.0, 100.0, false, false},
-                               "", "7.15");
+    f.tait_exponent =
+        s.number("tait_exponent", f.tait_exponent, Range{1.0, 100.0, false, false}, "", "7.15");
     f.viscosity = s.number("viscosity", f.viscosity, kPositive, "Pa s", "1.0e-3");
     f.gravity = s.vec2("gravity", f.gravity, "m/s^2", "[0.0, -9.81]");
     f.spacing = s.number("spacing", std::nullopt, kPositive, "m", "1.0e-3");
@@ -201,10 +201,10 @@ class Reader {
     f.picard_max_iterations = s.integer("picard_max_iterations", f.picard_max_iterations, 1, "10");
     // The weakly compressible fluid's steps are acoustic (dt ~ h / c0): the paper's tau, h/(2U),
     // is then tens of steps, and its pressure diffusion smears the shock and fails the step.
-    f.pspg_tau = read_word(s, "pspg_tau", kTauWords,
-                           f.model == fluid::FluidModel::weakly_compressible
-                               ? fluid::PspgTau::tezduyar
-                               : fluid::PspgTau::paper);
+    f.pspg_tau =
+        read_word(s, "pspg_tau", kTauWords,
+                  f.model == fluid::FluidModel::weakly_compressible ? fluid::PspgTau::tezduyar
+                                                                    : fluid::PspgTau::paper);
     f.linear_solver = read_word(s, "linear_solver", kSolverWords, fluid::LinearSolverKind::fgmres);
   }
 

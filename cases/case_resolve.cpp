@@ -154,8 +154,8 @@ CaseDef resolve_case(CaseDef def) {
     // The weakly compressible fluid: the shock, at c0 + 2 u0 (Tait's water: U = c0 + k u0,
     // k = 2), crosses half a spacing per step, so that it is resolved.
     if (def.fluid.model == fluid::FluidModel::weakly_compressible)
-      def.time.dt = std::min(*def.time.dt,
-                             0.5 * def.fluid.spacing / (def.fluid.sound_speed + 2.0 * u0));
+      def.time.dt =
+          std::min(*def.time.dt, 0.5 * def.fluid.spacing / (def.fluid.sound_speed + 2.0 * u0));
   }
   if (!def.time.end) {
     if (u0 == 0.0)

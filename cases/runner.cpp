@@ -340,7 +340,9 @@ std::unique_ptr<Run> Run::resume(const fs::path& run_dir, const RunControl& cont
 
 Run::~Run() = default;
 
-bool Run::ongoing() const { return impl_->sim->is_ongoing(); }
+bool Run::ongoing() const {
+  return impl_->sim->is_ongoing();
+}
 
 coupling::StepReport Run::step() {
   if (!ongoing()) throw std::logic_error("Run::step: the run has reached its end time");
@@ -373,9 +375,15 @@ int Run::run() {
   return kExitSuccess;
 }
 
-const CaseDef& Run::def() const { return impl_->def; }
-const coupling::Simulation& Run::simulation() const { return *impl_->sim; }
-const postproc::History& Run::history() const { return impl_->output->rows(); }
+const CaseDef& Run::def() const {
+  return impl_->def;
+}
+const coupling::Simulation& Run::simulation() const {
+  return *impl_->sim;
+}
+const postproc::History& Run::history() const {
+  return impl_->output->rows();
+}
 
 int run_case(const CaseDef& def, const fs::path& out_dir, const RunControl& control) {
   Run::Options options;

@@ -370,8 +370,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "gannet: PFEM simulation of soft bodies (a bird, modelled as water) striking "
       "aircraft structures, in 2D"};
-  app.set_version_flag(
-      "--version", version_line() + "\ndata files (the plot scripts): " + data_dir().string());
+  app.set_version_flag("--version",
+                       version_line() + "\ndata files (the plot scripts): " + data_dir().string());
   app.require_subcommand(1);
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return fmt::format("gannet: error: {}\nRun with --help for more information.\n", e.what());

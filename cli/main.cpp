@@ -2,4 +2,6 @@
 
 #include "cli/cli.hpp"
 
-int main(int argc, char** argv) { return gannet::cli::main(argc, argv); }
+int main(int argc, char** argv) {
+  return gannet::cli::main(argc, argv);
+}

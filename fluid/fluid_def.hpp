@@ -68,8 +68,8 @@ struct FluidDef {
   /// at the nominal step's rate, so that its pressure does not grow as 1/dt.
   double nominal_dt = 0.0;
   Box domain{{-1.0, -1.0}, {1.0, 1.0}};  ///< particles leaving this box are removed, m
-  double sound_speed = 1483.0;   ///< weakly compressible: c0 at p = 0, m/s (> 0); water at 20 C
-  double tait_exponent = 7.15;   ///< weakly compressible: Tait's gamma (>= 1); water
+  double sound_speed = 1483.0;  ///< weakly compressible: c0 at p = 0, m/s (> 0); water at 20 C
+  double tait_exponent = 7.15;  ///< weakly compressible: Tait's gamma (>= 1); water
 };
 
 /// Returns an empty string when def is physically meaningful, otherwise what is wrong with it.

@@ -143,13 +143,15 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
                                        p_start.end());
       const std::vector<double> arriving = value_at_departure(
           old_walls, next.loads.wet, next.wall_slip, wall_p, wall_tangents(old_walls), dt);
-      std::copy(arriving.begin(), arriving.end(), p_start.begin() + static_cast<std::ptrdiff_t>(np));
+      std::copy(arriving.begin(), arriving.end(),
+                p_start.begin() + static_cast<std::ptrdiff_t>(np));
     }
     fields.rho.resize(nn), fields.beta.resize(nn), fields.compression_rhs.resize(nn);
     for (std::size_t n = 0; n < nn; ++n) fields.rho[n] = tait.density(p_start[n]);
     fields.continuity_un = fields.un, fields.continuity_vn = fields.vn;
     for (std::size_t j = 0; j < nw; ++j)
-      fields.continuity_un[np + j] = old_walls.vx[j], fields.continuity_vn[np + j] = old_walls.vy[j];
+      fields.continuity_un[np + j] = old_walls.vx[j],
+                                fields.continuity_vn[np + j] = old_walls.vy[j];
   }
   auto masses_now = [&]() {
     return compressible ? lumped_masses(mesh, fields.x, fields.y, fields.rho)

@@ -36,9 +36,9 @@ struct ElementParams {
 /// rows take u^n from (un, vn), in which a sliding wall node has its wall's velocity, not the
 /// fluid's slip (PspgSystem::assemble drops the slip from those rows, docs/design.md).
 struct ElementCompression {
-  std::array<double, 3> rho{};     ///< kg/m^3
-  std::array<double, 3> beta{};    ///< 1/(Pa s)
-  std::array<double, 3> rhs{};     ///< 1/s
+  std::array<double, 3> rho{};       ///< kg/m^3
+  std::array<double, 3> beta{};      ///< 1/(Pa s)
+  std::array<double, 3> rhs{};       ///< 1/s
   std::array<double, 3> un{}, vn{};  ///< the continuity's u^n, m/s
 };
 

@@ -124,16 +124,16 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<cases::CaseDef>(m, "Case", "A resolved case, as gannet run would run it")
       .def_readonly("name", &cases::CaseDef::name)
-      .def("to_toml", [](const cases::CaseDef& d) { return cases::to_toml(d); },
-           "The case as case.resolved.toml holds it");
+      .def(
+          "to_toml", [](const cases::CaseDef& d) { return cases::to_toml(d); },
+          "The case as case.resolved.toml holds it");
 
   m.def(
       "_load_case",
       [](std::optional<std::filesystem::path> path, const std::vector<std::string>& overrides) {
-        cases::CaseDef def =
-            path ? cases::read_case_file(*path, overrides)
-                 : cases::read_case_string(cases::kDefaultCaseText, cases::kDefaultCaseName,
-                                           overrides);
+        cases::CaseDef def = path ? cases::read_case_file(*path, overrides)
+                                  : cases::read_case_string(cases::kDefaultCaseText,
+                                                            cases::kDefaultCaseName, overrides);
         return cases::resolve_case(std::move(def));
       },
       py::arg("path"), py::arg("overrides"));
@@ -156,12 +156,14 @@ PYBIND11_MODULE(_core, m) {
                                  "A polyline: open (a plate) or closed and clockwise (a solid)")
       .def(py::init<const std::vector<double>&, const std::vector<double>&, bool>(), py::arg("x"),
            py::arg("y"), py::arg("closed"))
-      .def("contains", [](const structure::Outline& o, double x, double y) {
-        return o.contains({x, y});
-      })
-      .def("distance", [](const structure::Outline& o, double x, double y) {
-        return o.distance({x, y});
-      })
+      .def("contains",
+           [](const structure::Outline& o, double x, double y) {
+             return o.contains({x, y});
+           })
+      .def("distance",
+           [](const structure::Outline& o, double x, double y) {
+             return o.distance({x, y});
+           })
       .def(
           "push_out_inside",
           [](const structure::Outline& o, py::array_t<double> x, py::array_t<double> y,
@@ -185,11 +187,12 @@ PYBIND11_MODULE(_core, m) {
            py::arg("case"), py::arg("out"), py::arg("targets"), py::arg("progress"))
       .def("step", &PySimulation::step)
       .def("run", &PySimulation::run)
-      .def_property_readonly("time",
-                             [](const PySimulation& s) { return s.run_state().simulation().time(); })
-      .def_property_readonly("steps",
-                             [](const PySimulation& s) { return s.run_state().simulation().steps(); })
-      .def_property_readonly("ongoing", [](const PySimulation& s) { return s.run_state().ongoing(); })
+      .def_property_readonly(
+          "time", [](const PySimulation& s) { return s.run_state().simulation().time(); })
+      .def_property_readonly(
+          "steps", [](const PySimulation& s) { return s.run_state().simulation().steps(); })
+      .def_property_readonly("ongoing",
+                             [](const PySimulation& s) { return s.run_state().ongoing(); })
       .def_property_readonly("case", [](const PySimulation& s) { return s.run_state().def(); })
       .def("_history", &PySimulation::history)
       .def("_particles",
@@ -210,8 +213,7 @@ PYBIND11_MODULE(_core, m) {
                                  static_cast<py::ssize_t>(sizeof(int))},
                                 mesh.triangles.empty() ? nullptr : mesh.triangles.front().data(),
                                 self);
-             py::detail::array_proxy(a.ptr())->flags &=
-                 ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+             py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
              return a;
            })
       .def("_targets", [](py::object self) {

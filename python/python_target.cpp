@@ -16,13 +16,14 @@ py::array_t<double> borrow(const std::vector<double>& v, bool writable) {
   // A base object that owns nothing keeps NumPy from copying the data.
   py::array_t<double> a({static_cast<py::ssize_t>(v.size())}, {py::ssize_t{sizeof(double)}},
                         v.data(), py::capsule(v.data(), [](void*) {}));
-  if (!writable) py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  if (!writable)
+    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
 }
 
-constexpr const char* kMethods[] = {"name",          "wall",        "set_loads", "recover_penetration",
-                                    "advance",       "save_state",  "restore_state",
-                                    "write_state",   "read_state",  "report"};
+constexpr const char* kMethods[] = {
+    "name",       "wall",          "set_loads",   "recover_penetration", "advance",
+    "save_state", "restore_state", "write_state", "read_state",          "report"};
 
 }  // namespace
 
@@ -36,8 +37,10 @@ PythonTarget::PythonTarget(py::object target) : target_(std::move(target)) {
                          py::repr(target_).cast<std::string>() + " lacks " + missing);
   name_ = target_.attr("name")().cast<std::string>();
   if (name_.empty() || name_.find_first_of(".,\" \n") != std::string::npos)
-    throw py::value_error("a target's name() must be non-empty, without '.', ',', '\"' or "
-                          "spaces, not '" + name_ + "'");
+    throw py::value_error(
+        "a target's name() must be non-empty, without '.', ',', '\"' or "
+        "spaces, not '" +
+        name_ + "'");
 }
 
 PythonTarget::~PythonTarget() {
@@ -63,18 +66,23 @@ void PythonTarget::set_loads(const std::vector<double>& fx, const std::vector<do
 }
 
 std::size_t PythonTarget::recover_penetration(const std::vector<double>& x0,
-                                              const std::vector<double>& y0,
-                                              std::vector<double>& x, std::vector<double>& y,
-                                              double clearance) const {
+                                              const std::vector<double>& y0, std::vector<double>& x,
+                                              std::vector<double>& y, double clearance) const {
   return target_
       .attr("recover_penetration")(borrow(x0, false), borrow(y0, false), borrow(x, true),
                                    borrow(y, true), clearance)
       .cast<std::size_t>();
 }
 
-void PythonTarget::advance(double dt) { target_.attr("advance")(dt); }
-void PythonTarget::save_state() { target_.attr("save_state")(); }
-void PythonTarget::restore_state() { target_.attr("restore_state")(); }
+void PythonTarget::advance(double dt) {
+  target_.attr("advance")(dt);
+}
+void PythonTarget::save_state() {
+  target_.attr("save_state")();
+}
+void PythonTarget::restore_state() {
+  target_.attr("restore_state")();
+}
 
 void PythonTarget::write_state(serial::Writer& out) const {
   const std::string bytes = target_.attr("write_state")().cast<py::bytes>();

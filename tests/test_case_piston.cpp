@@ -18,9 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Piston, TheShockedWaterIsAtTheHugoniotPressureAndTheMassIsKept) {
-  const CaseDef def = resolve_case(read_case_file(
-      fs::path(GANNET_SOURCE_DIR) / "cases" / "piston.toml",
-      {"time.end=2.5e-5", "output.progress=false", "output.vtk_interval=0"}));
+  const CaseDef def = resolve_case(
+      read_case_file(fs::path(GANNET_SOURCE_DIR) / "cases" / "piston.toml",
+                     {"time.end=2.5e-5", "output.progress=false", "output.vtk_interval=0"}));
   cases::Run::Options options;  // no folder: nothing is written
   options.keep_history = true;
   options.progress = false;

@@ -40,8 +40,8 @@ TEST(Tait, TheShockMeetsBothJumpConditions) {
   const Tait eos = water();
   for (double u0 : {100.0, 300.0}) {
     const Shock s = rankine_hugoniot(eos, u0);
-    const double rho1 = eos.rho0 * (s.speed + u0) / s.speed;  // mass
-    EXPECT_NEAR(eos.density(s.pressure), rho1, 1e-9 * rho1);  // Tait's p1(rho1)
+    const double rho1 = eos.rho0 * (s.speed + u0) / s.speed;        // mass
+    EXPECT_NEAR(eos.density(s.pressure), rho1, 1e-9 * rho1);        // Tait's p1(rho1)
     EXPECT_NEAR(s.pressure, eos.rho0 * (s.speed + u0) * u0, 1e-6);  // momentum
   }
   // The values of cases/piston.toml's comment and docs/validation.md.

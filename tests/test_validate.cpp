@@ -380,8 +380,9 @@ TEST(ValidateStudies, SelectionKeepsReportOrderAndQuickDropsSimilarityBirdsAndTh
   EXPECT_EQ(select_studies({}, false),
             (std::vector<std::string>{"speed", "similarity", "convergence", "profile", "birds",
                                       "symmetry", "dam_break", "gate", "piston"}));
-  EXPECT_EQ(select_studies({}, true), (std::vector<std::string>{"speed", "convergence", "profile",
-                                                                "symmetry", "dam_break", "piston"}));
+  EXPECT_EQ(select_studies({}, true),
+            (std::vector<std::string>{"speed", "convergence", "profile", "symmetry", "dam_break",
+                                      "piston"}));
   EXPECT_EQ(select_studies({"profile", "speed"}, false),
             (std::vector<std::string>{"speed", "profile"}));
   EXPECT_EQ(select_studies({"birds"}, true), (std::vector<std::string>{"birds"}));  // named: run

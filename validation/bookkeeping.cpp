@@ -125,7 +125,7 @@ void Studies::momentum(const Run& r) {
         target += (target.empty() ? "" : " + ") + each.name;
         impulse += impulse_along(h, each.name, r.direction);
       }
-    if (target.empty()) target = loaded_target(h);  // throws: none has a force column
+    if (target.empty()) target = loaded_target(h);         // throws: none has a force column
     const double p0 = r.rho * h.column("area")[0] * r.u0;  // N s/m
     res_.checks.push_back(reported("bookkeeping",
                                    fmt::format("{} impulse / momentum, {}", target, what),

@@ -50,8 +50,8 @@ void Studies::piston(const std::vector<std::size_t>& runs) {
     const std::string x_name = fmt::format("shock position up the column, {}", speed);
     const std::string x_ref = fmt::format("U (t − t0), U = {:.0f} m/s", shock.speed);
     const std::string p_tol = fmt::format("within {:g}%", 100 * kShockTolerance);
-    const std::string x_tol = fmt::format("within {:g}% of H = {:g} mm", 100 * kShockTolerance,
-                                          1e3 * H);
+    const std::string x_tol =
+        fmt::format("within {:g}% of H = {:g} mm", 100 * kShockTolerance, 1e3 * H);
     if (!usable(r)) {
       res_.checks.push_back(not_measured("piston", p_name, p_ref, r.problem, p_tol));
       res_.checks.push_back(not_measured("piston", x_name, x_ref, r.problem, x_tol));
@@ -66,11 +66,11 @@ void Studies::piston(const std::vector<std::size_t>& runs) {
       const double end = std::min(t.back(), *r.t0 + 0.8 * H / (shock.speed + r.u0));
       const double from = *r.t0 + 0.2 * (end - *r.t0);
       const double p = time_mean(t, h.column(r.center), from, end);
-      res_.checks.push_back(checked("piston", p_name, p_ref,
-                                    fmt::format("{} (mean at the floor over t = {:.3g} to {:.3g} us)",
-                                                ratio_text(p / shock.pressure), 1e6 * from,
-                                                1e6 * end),
-                                    p_tol, std::abs(p / shock.pressure - 1.0) <= kShockTolerance));
+      res_.checks.push_back(
+          checked("piston", p_name, p_ref,
+                  fmt::format("{} (mean at the floor over t = {:.3g} to {:.3g} us)",
+                              ratio_text(p / shock.pressure), 1e6 * from, 1e6 * end),
+                  p_tol, std::abs(p / shock.pressure - 1.0) <= kShockTolerance));
       double worst = 0.0;
       std::string at;
       std::vector<double> times;
@@ -78,12 +78,13 @@ void Studies::piston(const std::vector<std::size_t>& runs) {
         if (probe.name == kWallProbe) times = probe.times;
       for (const double time : times) {
         if (time > end) continue;
-        const Table profile = read_table(
-            r.dir / "profiles" / postproc::profile_file_name(kWallProbe, time));
+        const Table profile =
+            read_table(r.dir / "profiles" / postproc::profile_file_name(kWallProbe, time));
         const double y = shock_height(profile, shock.pressure);
         const double exact = shock.speed * (time - *r.t0);
         const double error = std::isfinite(y) ? (y - exact) / H : std::nan("");
-        if (!(std::abs(error) <= std::abs(worst))) worst = error, at = fmt::format("{:g} us", 1e6 * time);
+        if (!(std::abs(error) <= std::abs(worst)))
+          worst = error, at = fmt::format("{:g} us", 1e6 * time);
         const auto& yy = profile.column("y");
         const auto& pp = profile.column("p");
         for (std::size_t k = 0; k < yy.size(); ++k)

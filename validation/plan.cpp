@@ -23,7 +23,7 @@ using cases::TargetDef;
 
 const std::vector<std::string>& case_names() {
   static const std::vector<std::string> names{kJetCase,  kHemiCase,       kFlatCase, kGateCase,
-                                              kEdgeCase, kEdgeOffsetCase, kDamCase, kPistonCase};
+                                              kEdgeCase, kEdgeOffsetCase, kDamCase,  kPistonCase};
   return names;
 }
 

@@ -56,7 +56,7 @@ constexpr double kEdgeAreaTolerance = 0.02;     ///< the halves' areas, of each 
 constexpr double kEdgeMirrorTolerance = 2.0;    ///< the halves' centroids mirrored, multiple of h
 constexpr double kEdgeHalvesMin = 0.45;         ///< REFERENCE: each half 45-55% of the area
 constexpr double kEdgeHalvesMax = 0.55;
-constexpr double kEdgeHalvesTogether = 0.90;  ///< and both at least 90%
+constexpr double kEdgeHalvesTogether = 0.90;                   ///< and both at least 90%
 inline const std::vector<double> kPistonSpeeds{100.0, 300.0};  ///< m/s
 constexpr double kShockTolerance = 0.05;  ///< the piston: p1 within 5%, the shock within 5% of H
 

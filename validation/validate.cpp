@@ -104,9 +104,9 @@ std::vector<std::string> notes(bool quick) {
 }  // namespace
 
 const std::vector<std::string>& study_names() {
-  static const std::vector<std::string> names{"speed", "similarity", "convergence", "profile",
-                                              "birds", "symmetry",   "dam_break",   "gate",
-                                              "piston"};
+  static const std::vector<std::string> names{"speed",     "similarity", "convergence",
+                                              "profile",   "birds",      "symmetry",
+                                              "dam_break", "gate",       "piston"};
   return names;
 }
 

@@ -14,8 +14,10 @@ std::optional<DefProblem> check(const SpringPlateDef& d) {
   if (d.start.y != d.end.y || !(d.end.x > d.start.x))
     return DefProblem{"end", "must be level with start and to its right",
                       "Give start and end the same y, end.x > start.x"};
-  for (auto [field, value] : {std::pair{"thickness", d.thickness}, {"mass", d.mass},
-                              {"stiffness", d.stiffness}, {"node_spacing", d.node_spacing}})
+  for (auto [field, value] : {std::pair{"thickness", d.thickness},
+                              {"mass", d.mass},
+                              {"stiffness", d.stiffness},
+                              {"node_spacing", d.node_spacing}})
     if (!(value > 0.0) || !std::isfinite(value))
       return DefProblem{field, "must be > 0", "Give it a positive value"};
   return std::nullopt;
@@ -47,9 +49,9 @@ void SpringPlate::set_loads(const std::vector<double>& fx, const std::vector<dou
   for (std::size_t i = 0; i < fx.size(); ++i) fx_ += fx[i], fy_ += fy[i];
 }
 
-std::size_t SpringPlate::recover_penetration(const std::vector<double>&,
-                                             const std::vector<double>&, std::vector<double>& x,
-                                             std::vector<double>& y, double clearance) const {
+std::size_t SpringPlate::recover_penetration(const std::vector<double>&, const std::vector<double>&,
+                                             std::vector<double>& x, std::vector<double>& y,
+                                             double clearance) const {
   const auto g = wall();
   return gannet::structure::Outline(g.x, g.y, true).push_out_inside(x, y, clearance);
 }

@@ -44,9 +44,9 @@ class SpringPlate final : public gannet::structure::Target {
 
  private:
   SpringPlateDef def_;
-  std::vector<gannet::Vec2> rest_;  ///< wall nodes at rest, clockwise from the top-left, m
-  double u_ = 0.0, v_ = 0.0;        ///< displacement (m) and velocity (m/s), upwards
-  double fx_ = 0.0, fy_ = 0.0;      ///< the fluid's last force, N/m
+  std::vector<gannet::Vec2> rest_;        ///< wall nodes at rest, clockwise from the top-left, m
+  double u_ = 0.0, v_ = 0.0;              ///< displacement (m) and velocity (m/s), upwards
+  double fx_ = 0.0, fy_ = 0.0;            ///< the fluid's last force, N/m
   double saved_u_ = 0.0, saved_v_ = 0.0;  ///< the state at t^n
 };
 
