@@ -135,7 +135,6 @@ struct Run::Impl {
   double next_checkpoint = kNever;  ///< the simulated time of the next checkpoint, s
   int checkpoints = 0;
   double checkpoint_seconds = 0.0;  ///< wall time spent writing checkpoints, s
-  bool ended = false;               ///< the end of the run is written
 
   static constexpr double kNever = std::numeric_limits<double>::infinity();
 
@@ -209,7 +208,6 @@ struct Run::Impl {
   void end() {
     if (!dir.empty()) checkpoint();
     sim->finalize();
-    ended = true;
     render(def, dir);
     print_notes();
     std::fprintf(stderr,
