@@ -40,10 +40,21 @@ void shift_to_carried_momentum(NodalFields& f, const Mesh& mesh, const Particles
     deficit[k] = deficit[k] + (P.mass[i] - m[i]) * Vec2{P.vx[i], P.vy[i]};
     mass[k] += m[i], ++members[k];
   }
+  auto bulk = [&](int k) { return k >= 0 && members[k] >= kSprayParticles && mass[k] > 0.0; };
+  // A spray fragment's carried momentum beyond its own goes to the nearest body, as its
+  // reference volume beyond its area does (settle_spray_volumes): the momentum is kept.
+  std::vector<std::size_t> first(nf, P.size());
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (mesh.fragment[i] >= 0 && first[mesh.fragment[i]] == P.size()) first[mesh.fragment[i]] = i;
+  const std::vector<std::size_t> body = body_particles(P, mesh);
+  for (std::size_t k = 0; k < nf; ++k) {
+    if (bulk(static_cast<int>(k)) || first[k] == P.size() || body.empty()) continue;
+    const int to = nearest_body(P, mesh, body, first[k]);
+    if (bulk(to)) deficit[to] = deficit[to] + deficit[k];
+  }
   for (std::size_t i = 0; i < P.size(); ++i) {
     const int k = mesh.fragment[i];
-    const bool bulk = k >= 0 && members[k] >= kSprayParticles && mass[k] > 0.0;
-    const Vec2 shift = bulk ? (1.0 / mass[k]) * deficit[k] : Vec2{0.0, 0.0};
+    const Vec2 shift = bulk(k) ? (1.0 / mass[k]) * deficit[k] : Vec2{0.0, 0.0};
     f.un[i] = P.vx[i] + shift.x, f.vn[i] = P.vy[i] + shift.y;
   }
 }

@@ -47,27 +47,51 @@ void set_missing_volumes(Particles& P, const Mesh& mesh, const WallNodes& w, dou
 // particles), and a spray fragment passes the difference between its reference volume and its
 // area to the nearest body. A body takes what it is given in proportion to its particles'
 // reference volumes. The total is unchanged.
+namespace {
+
+// Each fragment's number of particles.
+std::vector<int> fragment_sizes(const Mesh& mesh, std::size_t np) {
+  std::vector<int> count(mesh.fragment_count, 0);
+  for (std::size_t i = 0; i < np; ++i)
+    if (mesh.fragment[i] >= 0) ++count[mesh.fragment[i]];
+  return count;
+}
+
+// The size from which a fragment is a body (body_particles).
+int body_size(const std::vector<int>& count) {
+  const int largest = count.empty() ? 0 : *std::max_element(count.begin(), count.end());
+  return std::min(kSprayParticles, largest);
+}
+
+}  // namespace
+
+std::vector<std::size_t> body_particles(const Particles& P, const Mesh& mesh) {
+  const std::vector<int> count = fragment_sizes(mesh, P.size());
+  const int size = body_size(count);
+  std::vector<std::size_t> body;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (mesh.fragment[i] >= 0 && count[mesh.fragment[i]] >= size) body.push_back(i);
+  return body;
+}
+
+int nearest_body(const Particles& P, const Mesh& mesh, const std::vector<std::size_t>& body,
+                 std::size_t i) {
+  std::size_t best = body[0];
+  double d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t j : body) {
+    const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
+    if (dx * dx + dy * dy < d2) d2 = dx * dx + dy * dy, best = j;
+  }
+  return mesh.fragment[best];
+}
+
 void settle_spray_volumes(Particles& P, const Mesh& mesh, const std::vector<double>& owned) {
   const std::size_t np = P.size();
   const int nf = mesh.fragment_count;
-  std::vector<int> count(nf, 0);
-  for (std::size_t i = 0; i < np; ++i)
-    if (mesh.fragment[i] >= 0) ++count[mesh.fragment[i]];
-  const int largest = count.empty() ? 0 : *std::max_element(count.begin(), count.end());
-  const int body_size = std::min(kSprayParticles, largest);
-  std::vector<std::size_t> body;
-  for (std::size_t i = 0; i < np; ++i)
-    if (mesh.fragment[i] >= 0 && count[mesh.fragment[i]] >= body_size) body.push_back(i);
+  const std::vector<int> count = fragment_sizes(mesh, np);
+  const int bodies = body_size(count);
+  const std::vector<std::size_t> body = body_particles(P, mesh);
   if (body.empty()) return;
-  auto nearest_body = [&](std::size_t i) {  // the fragment of the body particle nearest to i
-    std::size_t best = body[0];
-    double d2 = std::numeric_limits<double>::infinity();
-    for (std::size_t j : body) {
-      const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
-      if (dx * dx + dy * dy < d2) d2 = dx * dx + dy * dy, best = j;
-    }
-    return mesh.fragment[best];
-  };
   std::vector<double> area(nf, 0.0), reference(nf, 0.0), gain(nf, 0.0);
   std::vector<std::size_t> first(nf, np);
   for (std::size_t i = 0; i < np; ++i) {
@@ -76,14 +100,14 @@ void settle_spray_volumes(Particles& P, const Mesh& mesh, const std::vector<doub
       area[f] += owned[i], reference[f] += P.volume[i];
       if (first[f] == np) first[f] = i;
     } else if ((P.flags[i] & kInElement) && P.volume[i] > 0.0) {
-      gain[nearest_body(i)] += P.volume[i];
+      gain[nearest_body(P, mesh, body, i)] += P.volume[i];
       P.volume[i] = 0.0;
     }
   }
   std::vector<double> scale(nf, 1.0);
   for (int f = 0; f < nf; ++f) {
-    if (count[f] >= body_size || area[f] <= 0.0) continue;
-    gain[nearest_body(first[f])] += reference[f] - area[f];
+    if (count[f] >= bodies || area[f] <= 0.0) continue;
+    gain[nearest_body(P, mesh, body, first[f])] += reference[f] - area[f];
     if (reference[f] > 0.0) {
       scale[f] = area[f] / reference[f];
     } else {  // made only of returning spray: its particles take their shares of it
@@ -92,7 +116,7 @@ void settle_spray_volumes(Particles& P, const Mesh& mesh, const std::vector<doub
     }
   }
   for (int f = 0; f < nf; ++f)
-    if (count[f] >= body_size && reference[f] > 0.0)
+    if (count[f] >= bodies && reference[f] > 0.0)
       scale[f] = std::max(0.0, 1.0 + gain[f] / reference[f]);
   for (std::size_t i = 0; i < np; ++i)
     if (mesh.fragment[i] >= 0) P.volume[i] *= scale[mesh.fragment[i]];

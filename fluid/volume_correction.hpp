@@ -44,6 +44,15 @@ std::vector<double> nodal_areas(const Particles& P, const Mesh& mesh, const Wall
 /// Sets unset reference volumes (< 0) to the particle's share, m^2, or h^2 outside the mesh (h, m).
 void set_missing_volumes(Particles& P, const Mesh& mesh, const WallNodes& w, double h);
 
+/// The particles of the mesh's bodies, in order: its fragments of kSprayParticles particles or
+/// more, or its largest ones when none is that large. Empty for a mesh without fragments.
+std::vector<std::size_t> body_particles(const Particles& P, const Mesh& mesh);
+
+/// The fragment of the particle of `body` (body_particles) nearest to particle i. @pre body is
+/// not empty.
+int nearest_body(const Particles& P, const Mesh& mesh, const std::vector<std::size_t>& body,
+                 std::size_t i);
+
 /// Hands spray's reference volume beyond its area (`owned`, m^2) to the nearest body; total kept.
 void settle_spray_volumes(Particles& P, const Mesh& mesh, const std::vector<double>& owned);
 

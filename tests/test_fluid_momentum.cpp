@@ -20,10 +20,11 @@ constexpr double kH = 0.001;  // m
 }  // namespace
 
 // A block of 8 x 8 particles and, apart, a lone triangle of three (spray). Each particle carries a
-// mass that is not its lumped mass on this mesh. The shift gives the block, on its lumped
-// masses, the momentum it carries, to round-off, with one velocity for all its particles; the
-// spray keeps its velocities. Reference: sum M v of the block; 1e-12 relative.
-TEST(FluidMomentum, ShiftGivesABulkFragmentItsCarriedMomentum) {
+// mass that is not its lumped mass on this mesh. The spray keeps its velocities, and with them
+// the momentum of its lumped masses; the shift gives the block, with one velocity for all its
+// particles, the momentum it carries and the spray's surplus. Reference: sum M v of all the
+// particles, which the lumped masses then hold; 1e-12 relative.
+TEST(FluidMomentum, ShiftGivesTheBulkItsCarriedMomentumAndTheSpraySurplus) {
   Particles P = block(8, 8, kH, 0.0, 0.0, 3.0, -1.0);
   for (double x : {0.02, 0.021}) P.push_back(x, 0.0, 5.0, 0.0);
   P.push_back(0.0205, 0.0008, 5.0, 0.0);
@@ -38,16 +39,19 @@ TEST(FluidMomentum, ShiftGivesABulkFragmentItsCarriedMomentum) {
   shift_to_carried_momentum(f, mesh, P, m);
   const int bulk = mesh.fragment[0];
   double carried_x = 0.0, carried_y = 0.0, held_x = 0.0, held_y = 0.0;
+  double spray_surplus_x = 0.0;  // N s/m
   for (std::size_t i = 0; i < P.size(); ++i) {
+    carried_x += P.mass[i] * P.vx[i], carried_y += P.mass[i] * P.vy[i];
+    held_x += m[i] * f.un[i], held_y += m[i] * f.vn[i];
     if (mesh.fragment[i] != bulk) {
       EXPECT_EQ(f.un[i], P.vx[i]) << i;  // spray: no shift
       EXPECT_EQ(f.vn[i], P.vy[i]) << i;
+      spray_surplus_x += (P.mass[i] - m[i]) * P.vx[i];
       continue;
     }
-    carried_x += P.mass[i] * P.vx[i], carried_y += P.mass[i] * P.vy[i];
-    held_x += m[i] * f.un[i], held_y += m[i] * f.vn[i];
     EXPECT_NEAR(f.un[i] - P.vx[i], f.un[0] - P.vx[0], 1e-12) << i;  // one shift for all
   }
+  EXPECT_GT(std::abs(spray_surplus_x), 1e-4 * std::abs(carried_x));  // the case tests the hand-off
   EXPECT_NEAR(held_x, carried_x, 1e-12 * std::abs(carried_x));
   EXPECT_NEAR(held_y, carried_y, 1e-12 * std::abs(carried_y));
 }
@@ -55,8 +59,9 @@ TEST(FluidMomentum, ShiftGivesABulkFragmentItsCarriedMomentum) {
 // A block 15 h wide and 60 h tall hits a plate at 10 m/s and spreads over it, with particles added,
 // removed and merged, and spray: the plate's impulse plus the fluid's momentum stays the initial
 // momentum. Before the particles carried their masses, the remeshing lost 2-3% of it on an
-// impact. Tolerance: 0.2% of rho A u0 at every step, vertically (what spray makes of its own
-// masses, fluid/momentum.hpp); horizontally the block is symmetric and both terms are ~0.
+// impact. Tolerance: 0.2% of rho A u0 at every step, vertically and horizontally (the block is
+// symmetric and both horizontal terms are ~0). Since spray hands its surplus momentum to the
+// nearest body, the vertical balance holds to 1e-6 (measured 4.1e-7; the horizontal one 4.1e-4).
 TEST(FluidMomentum, ImpactImpulseAndMomentumLeftAddUpToTheInitialMomentum) {
   const double u0 = 10.0, dt = kH / (3 * u0);
   FluidSolver fluid(water(kH, u0), block(16, 61, kH, -0.0075, kH, 0.0, -u0));
@@ -85,4 +90,5 @@ TEST(FluidMomentum, ImpactImpulseAndMomentumLeftAddUpToTheInitialMomentum) {
     worst = std::max(worst, std::abs((m.y - impulse_y) / p0 - 1.0));
   }
   std::printf("largest |balance - 1| over the steps: %.2e\n", worst);
+  EXPECT_LT(worst, 1e-6);
 }
