@@ -41,6 +41,8 @@ const Words<fluid::FluidModel> kModelWords{
     {"weakly_compressible", fluid::FluidModel::weakly_compressible}};
 const Words<fluid::PspgTau> kTauWords{{"paper", fluid::PspgTau::paper},
                                       {"tezduyar", fluid::PspgTau::tezduyar}};
+const Words<fluid::PspgSurface> kSurfaceWords{{"conservative", fluid::PspgSurface::conservative},
+                                              {"paper", fluid::PspgSurface::paper}};
 const Words<fluid::LinearSolverKind> kSolverWords{{"umfpack", fluid::LinearSolverKind::umfpack},
                                                   {"fgmres", fluid::LinearSolverKind::fgmres}};
 
@@ -88,7 +90,9 @@ std::vector<TableSchema> schema() {
        {"density", "viscosity", "gravity", "spacing", "alpha", "omega", "gamma", "contact_distance",
         "initial_contact_distance", "mass_correction", "scaling_velocity", "wall_condition",
         "model", "sound_speed", "tait_exponent"}},
-      {"solver", false, {"picard_tolerance", "picard_max_iterations", "linear_solver", "pspg_tau"}},
+      {"solver",
+       false,
+       {"picard_tolerance", "picard_max_iterations", "linear_solver", "pspg_tau", "pspg_surface"}},
       {"time", false, {"dt", "end", "max_retries", "hold_steps"}},
       {"domain", false, {"box"}},
       {"coupling", false, {"scheme", "omega", "tolerance", "max_iterations", "reuse"}},
@@ -205,6 +209,7 @@ class Reader {
         read_word(s, "pspg_tau", kTauWords,
                   f.model == fluid::FluidModel::weakly_compressible ? fluid::PspgTau::tezduyar
                                                                     : fluid::PspgTau::paper);
+    f.pspg_surface = read_word(s, "pspg_surface", kSurfaceWords, fluid::PspgSurface::paper);
     f.linear_solver = read_word(s, "linear_solver", kSolverWords, fluid::LinearSolverKind::fgmres);
   }
 
@@ -505,6 +510,8 @@ std::string to_toml(const CaseDef& def) {
   w.line("picard_max_iterations", fmt::format("{}", f.picard_max_iterations));
   w.line("pspg_tau", quoted_word(kTauWords, f.pspg_tau),
          "PSPG tau: paper h_e/(2U), or tezduyar bounded by dt");
+  w.line("pspg_surface", quoted_word(kSurfaceWords, f.pspg_surface),
+         "PSPG at the free surface: conservative (none there) or paper (everywhere)");
   w.line("linear_solver", quoted_word(kSolverWords, f.linear_solver));
   auto number_or_auto = [](const std::optional<double>& v) {
     return v ? toml_number(*v) : std::string("\"auto\"");

@@ -31,6 +31,15 @@ enum class PspgTau {
   tezduyar,  ///< tau = ((2/dt)^2 + (2 U/h_e)^2 + (4 nu/h_e^2)^2)^(-1/2), Tezduyar and Shakib
 };
 
+/// Where the PSPG term acts. A free-surface node's pressure is imposed (p = 0), so its continuity
+/// row is absent, and the PSPG terms of the elements around it no longer sum to zero over the
+/// rows that remain: they carry area out of the fluid through its surface, in proportion to tau
+/// and to the pressure gradient there (docs/validation.md, "What the failures are").
+enum class PspgSurface {
+  paper,         ///< the term in every element, Cerquaglia et al. 2017
+  conservative,  ///< none in an element with a free-surface node (stabilised_elements)
+};
+
 /// The fluid's constitutive model.
 enum class FluidModel {
   incompressible,       ///< div u = 0 (Cerquaglia et al. 2017)
@@ -62,7 +71,8 @@ struct FluidDef {
   double picard_tolerance = 1.0e-6;  ///< relative velocity increment that ends Picard
   int picard_max_iterations = 10;    ///< Picard iterations before the step is declared failed
   LinearSolverKind linear_solver = LinearSolverKind::fgmres;
-  PspgTau pspg_tau = PspgTau::paper;  ///< the form of the PSPG parameter
+  PspgTau pspg_tau = PspgTau::paper;              ///< the form of the PSPG parameter
+  PspgSurface pspg_surface = PspgSurface::paper;  ///< where the PSPG term acts
   /// The nominal time step, s (> 0; 0: each step's own). A shorter step (a retry, the last
   /// one) removes the divergence that remeshing leaves in u^n, and applies the mass correction,
   /// at the nominal step's rate, so that its pressure does not grow as 1/dt.

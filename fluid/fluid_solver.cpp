@@ -109,7 +109,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   const DofMap dofs = number_dofs(mesh, np, walls, tangents);
   stats.dofs = static_cast<std::size_t>(dofs.count);
   const bool schur = solver_->needs_schur();
-  PspgSystem system(mesh, dofs, schur);
+  PspgSystem system(mesh, dofs, schur, def_.pspg_surface);
   solver_->new_pattern(dofs.is_pressure);
   stats.seconds_assemble += seconds_since(clock);
 

@@ -12,22 +12,33 @@ double pspg_tau(double he, const ElementParams& q) {
   return 1.0 / std::sqrt(t * t + u * u + v * v);
 }
 
-ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<double, 3>& y,
-                           const std::array<double, 3>& un, const std::array<double, 3>& vn,
-                           const ElementParams& q, const ElementCompression* compression) {
-  ElementSystem e;
+namespace {
+
+// The shape functions' gradients, dN_i/dx = b[i] and dN_i/dy = c[i], 1/m; returns twice the
+// area, m^2.
+double shape_gradients(const std::array<double, 3>& x, const std::array<double, 3>& y,
+                       std::array<double, 3>& b, std::array<double, 3>& c) {
   const double twice_area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-  const double A = 0.5 * twice_area;
-  // Shape-function gradients: dN_i/dx = b[i], dN_i/dy = c[i].
-  std::array<double, 3> b, c;
   for (int i = 0; i < 3; ++i) {
     const int j = (i + 1) % 3, k = (i + 2) % 3;
     b[i] = (y[j] - y[k]) / twice_area;
     c[i] = (x[k] - x[j]) / twice_area;
   }
+  return twice_area;
+}
+
+}  // namespace
+
+ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<double, 3>& y,
+                           const std::array<double, 3>& un, const std::array<double, 3>& vn,
+                           const ElementParams& q, const ElementCompression* compression) {
+  ElementSystem e;
+  std::array<double, 3> b, c;
+  const double A = 0.5 * shape_gradients(x, y, b, c);
   const double he = 2.0 * std::sqrt(A / std::numbers::pi);
   const double tau = pspg_tau(he, q);
-  const double mass = q.density * A / 3.0;  // lumped, per node
+  const double tau_c = q.stabilised ? tau : 0.0;  // the continuity rows' tau
+  const double mass = q.density * A / 3.0;        // lumped, per node
   const double mu = q.viscosity;
   e.area = A;
   e.tau = tau;
@@ -36,7 +47,7 @@ ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<doub
   // Loop invariants, named so that the compiler need not recompute them (stores into e.a might
   // alias q); each is the same operation as written in place, so the values are unchanged.
   const double mass_dt = mass / q.dt, mu_area = mu * A, third = A / 3.0;
-  const double tau_dt = tau / q.dt, tau_rho_area = tau / q.density * A;
+  const double tau_dt = tau_c / q.dt, tau_rho_area = tau_c / q.density * A;
   for (int i = 0; i < 3; ++i) {
     const int ui = 3 * i, vi = ui + 1, pi = ui + 2;
     const double mass_i = compression ? compression->rho[i] * A / 3.0 : mass;
@@ -73,10 +84,20 @@ ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<doub
       sum_u += b[i] * cu + c[i] * cv;
       div_n += b[j] * cu + c[j] * cv;
     }
-    e.b[pi] += tau_dt * A / 3.0 * sum_u + tau * A * (b[i] * q.gx + c[i] * q.gy);
+    e.b[pi] += tau_dt * A / 3.0 * sum_u + tau_c * A * (b[i] * q.gx + c[i] * q.gy);
     if (q.divergence_removed < 1.0) e.b[pi] += (1.0 - q.divergence_removed) * third * div_n;
   }
   return e;
+}
+
+std::array<double, 9> pressure_laplacian(const std::array<double, 3>& x,
+                                         const std::array<double, 3>& y) {
+  std::array<double, 3> b, c;
+  const double A = 0.5 * shape_gradients(x, y, b, c);
+  std::array<double, 9> l{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) l[3 * i + j] = A * (b[i] * b[j] + c[i] * c[j]);
+  return l;
 }
 
 std::array<double, 6> momentum_residual(const ElementSystem& e, const std::array<double, 9>& dofs) {

@@ -7,6 +7,7 @@
 //   momentum:   rho/dt M (u - u^n) + 2 mu (eps(w), eps(u)) - (div w, p) = (w, rho g)
 //   continuity: (q, div u) + tau/rho (grad q, rho (u - u^n)/dt + grad p - rho g)
 //                 = (1 - f) (q, div u^n), f = divergence_removed (1 at the nominal dt)
+// (the tau term only in a stabilised element, ElementParams::stabilised)
 // with tau = h_e / (2 U) (the paper's) or the Tezduyar-Shakib form bounded by dt, and h_e the
 // diameter of the circle of the element's area.
 
@@ -27,6 +28,9 @@ struct ElementParams {
   /// The fraction of the divergence of u^n on this mesh that the step removes: 1 at the nominal
   /// time step, dt / nominal dt in a shorter one (the rest stays for the next steps).
   double divergence_removed = 1.0;
+  /// false: the element has no PSPG term, and its continuity rows are (q, div u) alone
+  /// (PspgSystem leaves the term out at a free surface, PspgSurface::conservative).
+  bool stabilised = true;
 };
 
 /// The weakly compressible model's terms of one element, per vertex (FluidDef::model): the
@@ -60,6 +64,11 @@ ElementSystem pspg_element(const std::array<double, 3>& x, const std::array<doub
                            const std::array<double, 3>& un, const std::array<double, 3>& vn,
                            const ElementParams& params,
                            const ElementCompression* compression = nullptr);
+
+/// The element's pressure Laplacian, A (grad N_i . grad N_j), row-major 3 x 3 (dimensionless);
+/// vertices (x[k], y[k]), m, counter-clockwise.
+std::array<double, 9> pressure_laplacian(const std::array<double, 3>& x,
+                                         const std::array<double, 3>& y);
 
 /// The momentum rows of the element only (rows 3a, 3a+1 of A [u; p] - b): the residual at each
 /// vertex of the current (u, v, p), N/m. Used for the wall reactions.

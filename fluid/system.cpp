@@ -164,8 +164,36 @@ ElementSystem element_system(const std::array<int, 3>& t, const NodalFields& f,
                       {f.vn[t[0]], f.vn[t[1]], f.vn[t[2]]}, q, &c);
 }
 
-PspgSystem::PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur)
-    : a_(dofs.count, dofs.count), b_(dofs.count) {
+// Why no PSPG term at a free surface (PspgSurface::conservative): its term in an element is
+// tau (grad N_i, R) for each vertex i, with R the element's momentum residual, and sums to zero
+// over the three vertices. A free-surface vertex has no continuity row, so in an element that has
+// one the terms of the rows that remain do not cancel; and there R is not small, since p = 0 is
+// imposed at a vertex of a linear pressure. On the hemispherical bird their sum takes 1.2% of
+// the area out in the impact (docs/validation.md); the mass correction wins it back, but late.
+std::vector<char> stabilised_elements(const Mesh& mesh, const DofMap& dofs, PspgSurface surface) {
+  const std::size_t ne = mesh.triangles.size();
+  std::vector<char> on(ne, 1);
+  if (surface == PspgSurface::paper) return on;
+  auto imposed = [&](int n) { return dofs.nodes[n].p < 0; };
+  std::vector<int> kept(dofs.nodes.size(), 0);  // per node, its elements with the term
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto& t = mesh.triangles[e];
+    on[e] = !(imposed(t[0]) || imposed(t[1]) || imposed(t[2]));
+    if (on[e])
+      for (int n : t) ++kept[n];
+  }
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto& t = mesh.triangles[e];
+    for (int n : t)
+      if (!on[e] && !imposed(n) && kept[n] == 0) on[e] = 1;
+  }
+  return on;
+}
+
+PspgSystem::PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur, PspgSurface surface)
+    : a_(dofs.count, dofs.count),
+      b_(dofs.count),
+      stabilised_(stabilised_elements(mesh, dofs, surface)) {
   // The pattern straight from the nodes' neighbours, without triplets (triplets cost
   // 0.5-1.6 s at 100k). Dofs are numbered node by node in increasing order, so a column's rows
   // come sorted when its node's neighbours are.
@@ -248,9 +276,11 @@ void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalField
   std::fill(a_.valuePtr(), a_.valuePtr() + a_.nonZeros(), 0.0);
   if (schur) std::fill(s_.valuePtr(), s_.valuePtr() + s_.nonZeros(), 0.0);
   b_.setZero();
+  ElementParams qe = q;
   for (std::size_t e = 0; e < mesh.triangles.size(); ++e) {
     const auto& t = mesh.triangles[e];
-    ElementSystem es = element_system(t, f, q, iteration);
+    qe.stabilised = stabilised_[e] != 0;
+    ElementSystem es = element_system(t, f, qe, iteration);
     rotate_to_wall_frame(t, dofs, es);
     // The weakly compressible fluid's continuity is Lagrangian: a sliding wall node is fixed
     // to its wall while the fluid slides past, so its slip moves no element's corner, and in
@@ -270,8 +300,15 @@ void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalField
       imposed[3 * a] = dofs.nodes[t[a]].u_imposed[0],
                   imposed[3 * a + 1] = dofs.nodes[t[a]].u_imposed[1];
     // The element's pressure block is (tau/rho) L_e; the Schur approximation takes max(dt,
-    // tau)/rho.
+    // tau)/rho. An element without the PSPG term adds dt/rho L_e to its block (zero, or the
+    // weakly compressible fluid's compressibility).
     const double schur_factor = std::max(q.dt, es.tau) / es.tau;
+    std::array<double, 9> unstabilised_schur{};
+    if (schur && !qe.stabilised) {
+      unstabilised_schur =
+          pressure_laplacian({f.x[t[0]], f.x[t[1]], f.x[t[2]]}, {f.y[t[0]], f.y[t[1]], f.y[t[2]]});
+      for (double& s : unstabilised_schur) s *= q.dt / q.density;
+    }
     for (int r = 0; r < 9; ++r) {
       if (g[r] < 0) continue;
       double b = es.b[r];
@@ -279,7 +316,10 @@ void PspgSystem::assemble(const Mesh& mesh, const DofMap& dofs, const NodalField
         if (g[c] >= 0) {
           const int k = slot_[81 * e + 9 * r + c];
           a_.valuePtr()[k] += es.a[9 * r + c];
-          if (schur && s_slot_[k] >= 0) s_.valuePtr()[s_slot_[k]] += schur_factor * es.a[9 * r + c];
+          if (schur && s_slot_[k] >= 0)
+            s_.valuePtr()[s_slot_[k]] +=
+                qe.stabilised ? schur_factor * es.a[9 * r + c]
+                              : unstabilised_schur[3 * (r / 3) + c / 3] + es.a[9 * r + c];
         } else {
           b -= es.a[9 * r + c] * imposed[c];
         }

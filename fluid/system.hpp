@@ -82,8 +82,10 @@ struct WallFriction {
 class PspgSystem {
  public:
   /// The pattern of the system on `mesh` numbered by `dofs`; with `with_schur` the Schur
-  /// approximation's too. @pre dofs was numbered on mesh.
-  PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur);
+  /// approximation's too; `surface`, the elements that have the PSPG term
+  /// (stabilised_elements). @pre dofs was numbered on mesh.
+  PspgSystem(const Mesh& mesh, const DofMap& dofs, bool with_schur,
+             PspgSurface surface = PspgSurface::paper);
 
   /// Assembles A and b from scratch; the Schur approximation too when `schur` (and it was
   /// built). `area_change` holds, per element, the area change over the step that its
@@ -104,7 +106,15 @@ class PspgSystem {
   Eigen::VectorXd b_;
   std::vector<int> slot_;  ///< per element, 81 entries: the index in a_'s values, or -1
   SparseMatrix s_;
-  std::vector<int> s_slot_;  ///< per value of a_: the index in s_'s values, or -1
+  std::vector<int> s_slot_;       ///< per value of a_: the index in s_'s values, or -1
+  std::vector<char> stabilised_;  ///< per element: 1 if it has the PSPG term
 };
+
+/// Per element, 1 if it has the PSPG term. Under PspgSurface::paper, all. Under
+/// PspgSurface::conservative, an element with a free-surface vertex (its pressure imposed)
+/// has none, unless a vertex of free pressure would then be in no element with the term (a wall
+/// node under the edge of a film, say), whose pressure would be held by nothing but the
+/// incompressibility constraint.
+std::vector<char> stabilised_elements(const Mesh& mesh, const DofMap& dofs, PspgSurface surface);
 
 }  // namespace gannet::fluid

@@ -317,6 +317,21 @@ TEST_F(CaseReader, UnknownLinearSolverIsAnError) {
   EXPECT_TRUE(contains(m, "\"umfpack\" or \"fgmres\""));
 }
 
+TEST_F(CaseReader, PspgSurfaceIsThePapersUnlessConservativeIsAsked) {
+  // Where the PSPG term acts: by default in every element (the paper's); "conservative" leaves
+  // it out at the free surface, and writes back as itself; another word is an error that lists
+  // the two.
+  EXPECT_EQ(resolve_case(read_case_string(kValid, "t", {})).fluid.pspg_surface,
+            fluid::PspgSurface::paper);
+  const CaseDef conservative =
+      resolve_case(read_case_string(kValid, "t", {"solver.pspg_surface=\"conservative\""}));
+  EXPECT_EQ(conservative.fluid.pspg_surface, fluid::PspgSurface::conservative);
+  EXPECT_TRUE(contains(to_toml(conservative), "pspg_surface = \"conservative\""));
+  const std::string m = error_of(jet_text(), {"solver.pspg_surface=\"none\""});
+  EXPECT_TRUE(contains(m, "'solver.pspg_surface'"));
+  EXPECT_TRUE(contains(m, "\"conservative\" or \"paper\""));
+}
+
 TEST_F(CaseReader, InvertedBoxIsAnError) {
   // An explicit domain box needs xmin < xmax and ymin < ymax.
   const std::string m = error_of(with_line(kBoxLine, "box = [[0.1, 0.0], [-0.1, 0.2]]"));

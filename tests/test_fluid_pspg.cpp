@@ -60,3 +60,37 @@ TEST(PspgElement, MomentumResidualIsAxMinusB) {
       EXPECT_DOUBLE_EQ(r[2 * a + d], expected);
     }
 }
+
+// An element without the PSPG term (ElementParams::stabilised false): its continuity rows are
+// (q, div u) alone, (A/3)(b_j, c_j) against node j's velocity, with no pressure block and no
+// gravity on the right; its momentum rows are unchanged. Same triangle as above.
+TEST(PspgElement, WithoutTheTermTheContinuityIsGalerkinOnly) {
+  ElementParams q;
+  q.gy = -10.0, q.dt = 0.1;
+  const ElementSystem with = pspg_element({0, 1, 0}, {0, 0, 1}, {1, 1, 1}, {2, 2, 2}, q);
+  q.stabilised = false;
+  const ElementSystem e = pspg_element({0, 1, 0}, {0, 0, 1}, {1, 1, 1}, {2, 2, 2}, q);
+  const std::array<double, 3> b{-1, 1, 0}, c{-1, 0, 1};
+  for (int i = 0; i < 3; ++i) {
+    const int pi = 3 * i + 2;
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_DOUBLE_EQ(e.a[9 * pi + 3 * j], b[j] / 6.0) << i << j;
+      EXPECT_DOUBLE_EQ(e.a[9 * pi + 3 * j + 1], c[j] / 6.0) << i << j;
+      EXPECT_EQ(e.a[9 * pi + 3 * j + 2], 0.0) << i << j;
+    }
+    EXPECT_EQ(e.b[pi], 0.0) << i;
+    for (int d = 0; d < 2; ++d) {
+      const int row = 3 * i + d;
+      EXPECT_EQ(e.b[row], with.b[row]);
+      for (int col = 0; col < 9; ++col) EXPECT_EQ(e.a[9 * row + col], with.a[9 * row + col]);
+    }
+  }
+  EXPECT_EQ(e.tau, with.tau);  // still reported, for the Schur approximation's scale
+}
+
+// The element's pressure Laplacian against hand values: A (b_i b_j + c_i c_j) with A = 1/2.
+TEST(PspgElement, PressureLaplacianMatchesHandValues) {
+  const std::array<double, 9> l = pressure_laplacian({0, 1, 0}, {0, 0, 1});
+  const std::array<double, 9> expected{1.0, -0.5, -0.5, -0.5, 0.5, 0.0, -0.5, 0.0, 0.5};
+  for (int k = 0; k < 9; ++k) EXPECT_DOUBLE_EQ(l[k], expected[k]) << k;
+}

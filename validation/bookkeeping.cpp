@@ -81,13 +81,18 @@ void Studies::bookkeeping() {
           fmt::format("within {:g}%", 100 * kAreaTolerance), std::abs(drift) <= kAreaTolerance));
     } else {
       const double drift = max_relative_drift(area, held);
-      res_.checks.push_back(checked(
-          "bookkeeping", fmt::format("area drift, {}", r.name),
-          fmt::format("initial area {:.6g} mm²", area[0] * 1e6),
+      const std::string name = fmt::format("area drift, {}", r.name);
+      const std::string ref = fmt::format("initial area {:.6g} mm²", area[0] * 1e6);
+      const std::string value =
           signed_percent(drift) + " (largest)" +
-              (left > 1e-9 ? fmt::format("; {:.2f}% of the fluid left the domain box", 100 * left)
-                           : ""),
-          fmt::format("within {:g}%", 100 * kAreaTolerance), std::abs(drift) <= kAreaTolerance));
+          (left > 1e-9 ? fmt::format("; {:.2f}% of the fluid left the domain box", 100 * left)
+                       : "");
+      res_.checks.push_back(
+          r.comparison
+              ? reported("bookkeeping", name, ref + " (a formulation for comparison)", value)
+              : checked("bookkeeping", name, ref, value,
+                        fmt::format("within {:g}%", 100 * kAreaTolerance),
+                        std::abs(drift) <= kAreaTolerance));
     }
     // The gate's and the dam break's water start at rest: no momentum to balance.
     if (r.u0 > 0.0) momentum(r);

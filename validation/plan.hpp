@@ -54,6 +54,9 @@ struct Run {
   std::vector<double> profile_times;   ///< requested line-probe times, s
   std::string center;                  ///< the history column of its impact pressure, Pa
   std::string wall_condition;          ///< the fluid's, as the case file spells it
+  /// A formulation run beside the default for comparison (the PSPG term left out at the free
+  /// surface): its area drift is reported, not checked.
+  bool comparison = false;
 
   std::filesystem::path dir, log;  ///< runs/<name>/ and its log
   JobResult result;

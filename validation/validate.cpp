@@ -186,6 +186,10 @@ int validate(const ValidateOptions& options) {
     flat_run = add_case(plan, kFlatCase);
     for (const char* c : {kHemiCase, kFlatCase})
       add_case(plan, c, {"fluid.wall_condition=\"free_slip\""}, "_free_slip");
+    // The PSPG term left out at the free surface, beside the paper's (docs/validation.md).
+    const std::size_t conservative =
+        add_case(plan, kHemiCase, {"solver.pspg_surface=\"conservative\""}, "_pspg_conservative");
+    if (conservative != *hemi_run) plan.runs[conservative].comparison = true;
   }
   if (wants("symmetry")) {
     // Frames (fragments.csv rows) every 0.1 ms, to find the split.
