@@ -97,6 +97,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   }
   const std::vector<double> volume_change = volume_corrections(
       P, mesh, old_walls, def_.mass_correction, previous_fragments, density_ratio);
+  const std::vector<int> spray_to = surplus_destinations(P, mesh);  // momentum's, as volume's
 
   // The unknowns and the system's pattern, once per remesh.
   clock = Clock::now();
@@ -163,7 +164,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
     clock = Clock::now();
     if (k > 0) pull_back_inverted(fields, mesh, P, it, old_walls, walls, dt);
     set_midpoint_configuration(fields, P, it, old_walls, walls, dt);
-    shift_to_carried_momentum(fields, mesh, P, masses_now());
+    shift_to_carried_momentum(fields, mesh, P, masses_now(), spray_to);
     if (compressible) {
       // (1/(gamma dt)) (ln(1 + p/B) - ln(1 + p^n/B)), linearised about the iterate's p*.
       std::copy_n(fields.un.begin(), np, fields.continuity_un.begin());
@@ -195,7 +196,7 @@ StepStats FluidSolver::step(double dt, const WallNodes& walls) {
   clock = Clock::now();
   set_midpoint_configuration(fields, P, it, old_walls, walls, dt);
   const std::vector<double> masses = masses_now();
-  shift_to_carried_momentum(fields, mesh, P, masses);
+  shift_to_carried_momentum(fields, mesh, P, masses, spray_to);
   compute_loads(mesh, fields, element_params, it.ux, it.uy, it.pr, def_.picard_max_iterations,
                 next.loads);
   for (std::size_t j = 0; j < friction.on_walls.size(); ++j)

@@ -29,7 +29,7 @@ std::vector<double> lumped_masses(const Mesh& mesh, const std::vector<double>& x
 }
 
 void shift_to_carried_momentum(NodalFields& f, const Mesh& mesh, const Particles& P,
-                               const std::vector<double>& m) {
+                               const std::vector<double>& m, const std::vector<int>& destinations) {
   const std::size_t nf = static_cast<std::size_t>(mesh.fragment_count);
   std::vector<Vec2> deficit(nf, Vec2{0.0, 0.0});  // carried less held, N s/m
   std::vector<double> mass(nf, 0.0);              // kg/m
@@ -43,14 +43,9 @@ void shift_to_carried_momentum(NodalFields& f, const Mesh& mesh, const Particles
   auto bulk = [&](int k) { return k >= 0 && members[k] >= kSprayParticles && mass[k] > 0.0; };
   // A spray fragment's carried momentum beyond its own goes to the nearest body, as its
   // reference volume beyond its area does (settle_spray_volumes): the momentum is kept.
-  std::vector<std::size_t> first(nf, P.size());
-  for (std::size_t i = 0; i < P.size(); ++i)
-    if (mesh.fragment[i] >= 0 && first[mesh.fragment[i]] == P.size()) first[mesh.fragment[i]] = i;
-  const std::vector<std::size_t> body = body_particles(P, mesh);
   for (std::size_t k = 0; k < nf; ++k) {
-    if (bulk(static_cast<int>(k)) || first[k] == P.size() || body.empty()) continue;
-    const int to = nearest_body(P, mesh, body, first[k]);
-    if (bulk(to)) deficit[to] = deficit[to] + deficit[k];
+    const int to = destinations[k];
+    if (!bulk(static_cast<int>(k)) && bulk(to)) deficit[to] = deficit[to] + deficit[k];
   }
   for (std::size_t i = 0; i < P.size(); ++i) {
     const int k = mesh.fragment[i];

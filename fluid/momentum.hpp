@@ -40,9 +40,11 @@ std::vector<double> lumped_masses(const Mesh& mesh, const std::vector<double>& x
 
 /// Sets u^n of the particles (f.un, f.vn) to their velocity (P.vx, P.vy) plus their fragment's
 /// shift, which makes sum m (u^n) over a fragment of kSprayParticles or more its carried momentum
-/// sum P.mass (P.vx, P.vy). @param m lumped_masses() on f's configuration.
+/// sum P.mass (P.vx, P.vy), plus the surplus, carried less held, of the spray fragments whose
+/// destination it is. @param m lumped_masses() on f's configuration. @param destinations
+/// surplus_destinations() of the mesh, once per step.
 void shift_to_carried_momentum(NodalFields& f, const Mesh& mesh, const Particles& P,
-                               const std::vector<double>& m);
+                               const std::vector<double>& m, const std::vector<int>& destinations);
 
 /// The mass each particle carries out of the step (P.mass): m_i in an element (m on the
 /// configuration of the step's loads); a particle off the mesh keeps its own, or takes rho V_i

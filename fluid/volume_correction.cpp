@@ -40,13 +40,6 @@ void set_missing_volumes(Particles& P, const Mesh& mesh, const WallNodes& w, dou
       P.volume[i] = i < mesh.in_element.size() && mesh.in_element[i] ? owned[i] : h * h;
 }
 
-// PFEM carries mass on the mesh, and a lone particle has none; nor can a few particles hold
-// more area than their triangles give them. So a particle that the fluid domain no longer holds
-// (it flies off alone, as spray; told apart by its kInElement flag, still the last step's)
-// leaves its reference volume to the nearest body (a fragment of at least kSprayParticles
-// particles), and a spray fragment passes the difference between its reference volume and its
-// area to the nearest body. A body takes what it is given in proportion to its particles'
-// reference volumes. The total is unchanged.
 namespace {
 
 // Each fragment's number of particles.
@@ -63,10 +56,9 @@ int body_size(const std::vector<int>& count) {
   return std::min(kSprayParticles, largest);
 }
 
-}  // namespace
-
-std::vector<std::size_t> body_particles(const Particles& P, const Mesh& mesh) {
-  const std::vector<int> count = fragment_sizes(mesh, P.size());
+// The particles of the bodies (fragments of body_size particles or more), in order.
+std::vector<std::size_t> body_particles(const Particles& P, const Mesh& mesh,
+                                        const std::vector<int>& count) {
   const int size = body_size(count);
   std::vector<std::size_t> body;
   for (std::size_t i = 0; i < P.size(); ++i)
@@ -74,6 +66,7 @@ std::vector<std::size_t> body_particles(const Particles& P, const Mesh& mesh) {
   return body;
 }
 
+// The fragment of the particle of `body` nearest to particle i. @pre body is not empty.
 int nearest_body(const Particles& P, const Mesh& mesh, const std::vector<std::size_t>& body,
                  std::size_t i) {
   std::size_t best = body[0];
@@ -85,12 +78,35 @@ int nearest_body(const Particles& P, const Mesh& mesh, const std::vector<std::si
   return mesh.fragment[best];
 }
 
+}  // namespace
+
+std::vector<int> surplus_destinations(const Particles& P, const Mesh& mesh) {
+  const std::vector<int> count = fragment_sizes(mesh, P.size());
+  const std::vector<std::size_t> body = body_particles(P, mesh, count);
+  std::vector<int> to(mesh.fragment_count, -1);
+  if (body.empty()) return to;
+  const int size = body_size(count);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const int f = mesh.fragment[i];
+    if (f < 0 || to[f] >= 0) continue;  // not in one, or not its first particle
+    to[f] = count[f] >= size ? f : nearest_body(P, mesh, body, i);
+  }
+  return to;
+}
+
+// PFEM carries mass on the mesh, and a lone particle has none; nor can a few particles hold
+// more area than their triangles give them. So a particle that the fluid domain no longer holds
+// (it flies off alone, as spray; told apart by its kInElement flag, still the last step's)
+// leaves its reference volume to the nearest body (a fragment of at least kSprayParticles
+// particles), and a spray fragment passes the difference between its reference volume and its
+// area to the nearest body. A body takes what it is given in proportion to its particles'
+// reference volumes. The total is unchanged.
 void settle_spray_volumes(Particles& P, const Mesh& mesh, const std::vector<double>& owned) {
   const std::size_t np = P.size();
   const int nf = mesh.fragment_count;
   const std::vector<int> count = fragment_sizes(mesh, np);
   const int bodies = body_size(count);
-  const std::vector<std::size_t> body = body_particles(P, mesh);
+  const std::vector<std::size_t> body = body_particles(P, mesh, count);
   if (body.empty()) return;
   std::vector<double> area(nf, 0.0), reference(nf, 0.0), gain(nf, 0.0);
   std::vector<std::size_t> first(nf, np);

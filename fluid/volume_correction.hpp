@@ -44,14 +44,12 @@ std::vector<double> nodal_areas(const Particles& P, const Mesh& mesh, const Wall
 /// Sets unset reference volumes (< 0) to the particle's share, m^2, or h^2 outside the mesh (h, m).
 void set_missing_volumes(Particles& P, const Mesh& mesh, const WallNodes& w, double h);
 
-/// The particles of the mesh's bodies, in order: its fragments of kSprayParticles particles or
-/// more, or its largest ones when none is that large. Empty for a mesh without fragments.
-std::vector<std::size_t> body_particles(const Particles& P, const Mesh& mesh);
-
-/// The fragment of the particle of `body` (body_particles) nearest to particle i. @pre body is
-/// not empty.
-int nearest_body(const Particles& P, const Mesh& mesh, const std::vector<std::size_t>& body,
-                 std::size_t i);
+/// Per fragment of the mesh, the body its surplus goes to (spray's volume, settle_spray_volumes,
+/// and momentum, shift_to_carried_momentum): the fragment of the body particle nearest to the
+/// fragment's first particle, which is itself for a body. Bodies are the fragments of
+/// kSprayParticles particles or more, or the largest ones when none is that large; -1 for
+/// every fragment of a mesh without any.
+std::vector<int> surplus_destinations(const Particles& P, const Mesh& mesh);
 
 /// Hands spray's reference volume beyond its area (`owned`, m^2) to the nearest body; total kept.
 void settle_spray_volumes(Particles& P, const Mesh& mesh, const std::vector<double>& owned);

@@ -10,6 +10,7 @@
 #include "common/error.hpp"
 #include "fluid/fluid_solver.hpp"
 #include "fluid/momentum.hpp"
+#include "fluid/volume_correction.hpp"
 #include "fluid_fixtures.hpp"
 
 using namespace gannet::fluid;
@@ -36,7 +37,7 @@ TEST(FluidMomentum, ShiftGivesTheBulkItsCarriedMomentumAndTheSpraySurplus) {
     P.mass[i] = m[i] * (1.0 + 0.01 * static_cast<double>(i % 7));
   NodalFields f;
   f.un.assign(P.size(), 0.0), f.vn.assign(P.size(), 0.0);
-  shift_to_carried_momentum(f, mesh, P, m);
+  shift_to_carried_momentum(f, mesh, P, m, surplus_destinations(P, mesh));
   const int bulk = mesh.fragment[0];
   double carried_x = 0.0, carried_y = 0.0, held_x = 0.0, held_y = 0.0;
   double spray_surplus_x = 0.0;  // N s/m
