@@ -37,8 +37,12 @@ TEST(FluidMomentum, ShiftGivesTheBulkItsCarriedMomentumAndTheSpraySurplus) {
     P.mass[i] = m[i] * (1.0 + 0.01 * static_cast<double>(i % 7));
   NodalFields f;
   f.un.assign(P.size(), 0.0), f.vn.assign(P.size(), 0.0);
-  shift_to_carried_momentum(f, mesh, P, m, surplus_destinations(P, mesh));
-  const int bulk = mesh.fragment[0];
+  const std::vector<int> to = surplus_destinations(P, mesh);
+  const int bulk = mesh.fragment[0], spray = mesh.fragment[P.size() - 1];
+  ASSERT_NE(bulk, spray);
+  EXPECT_EQ(to[bulk], bulk);  // a body keeps its own
+  EXPECT_EQ(to[spray], bulk);
+  shift_to_carried_momentum(f, mesh, P, m, to);
   double carried_x = 0.0, carried_y = 0.0, held_x = 0.0, held_y = 0.0;
   double spray_surplus_x = 0.0;  // N s/m
   for (std::size_t i = 0; i < P.size(); ++i) {
